@@ -107,6 +107,8 @@ static bool count_ok(double x)
     return isfinite(x) && x >= 0.0;
 }
 
+static void mark_saved(bms_t *s);
+
 int bms_restore(bms_t *s, const bms_snapshot_t *snap)
 {
     if (!soc_ok(snap->soc[0]) || !soc_ok(snap->soc[1]))
@@ -134,6 +136,7 @@ int bms_restore(bms_t *s, const bms_snapshot_t *snap)
     s->regen_Wh = snap->regen_Wh;
     s->solar_Ah = snap->solar_Ah;
     s->solar_Wh = snap->solar_Wh;
+    mark_saved(s); /* what was restored is on disk already */
     return 0;
 }
 
@@ -524,6 +527,55 @@ static bms_role_t role(const bms_t *s, int p)
     return ECBS_BMS_PACK_STATUS_PACK_A_ROLE_STANDBY;
 }
 
+/* What a kill -9 would lose since the last request: a SOC moved by journal_soc_pct, or the preferred
+ * discharge pack changed (a swap asks for the state file itself). */
+static bool journal_due(const bms_t *s)
+{
+    const double band = s->cfg->journal_soc_pct / 100.0;
+
+    if (!s->saved_set)
+        return true;
+    for (int p = 0; p < BMS_PACKS; p++) {
+        const double moved = fabs(s->pack[p].soc - s->saved_soc[p]);
+
+        if (band > 0.0 ? moved >= band : moved > 0.0)
+            return true;
+    }
+    return s->pref_dsg != s->saved_pref;
+}
+
+/* The state a request (or the restore) carried: journal_due() measures from here. */
+static void mark_saved(bms_t *s)
+{
+    s->saved_set = true;
+    for (int p = 0; p < BMS_PACKS; p++)
+        s->saved_soc[p] = s->pack[p].soc;
+    s->saved_pref = s->pref_dsg;
+}
+
+/*
+ * Once both SOCs are known: the state file every persist_interval_ms and at once after a swap (the roles a
+ * restart closes the switches in), a journal entry in between whenever the state moved (journal_due()). Each
+ * request takes the next sequence number, so a restart can tell which copy is the newest.
+ */
+static void persist_requests(bms_t *s, uint64_t now_us, bms_out_t *out)
+{
+    out->persist_now = false;
+    out->journal_now = false;
+    if (!s->pack[0].soc_valid || !s->pack[1].soc_valid)
+        return;
+    if (now_us - s->last_persist_us >= ms_us(s->cfg->persist_interval_ms) || s->swap_done) {
+        s->last_persist_us = now_us;
+        out->persist_now = true;
+    } else if (journal_due(s)) {
+        out->journal_now = true;
+    } else {
+        return;
+    }
+    s->seq++;
+    mark_saved(s);
+}
+
 void bms_step(bms_t *s, const bms_in_t *in, uint64_t now_us, bms_out_t *out)
 {
     const bms_cfg_t *c = s->cfg;
@@ -648,11 +700,5 @@ void bms_step(bms_t *s, const bms_in_t *in, uint64_t now_us, bms_out_t *out)
     out->swaps = s->swaps;
     out->swap_aborts = s->swap_aborts;
 
-    out->persist_now = false;
-    if (s->pack[0].soc_valid && s->pack[1].soc_valid &&
-        now_us - s->last_persist_us >= ms_us(c->persist_interval_ms)) {
-        s->last_persist_us = now_us;
-        s->seq++;
-        out->persist_now = true;
-    }
+    persist_requests(s, now_us, out);
 }

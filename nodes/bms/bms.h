@@ -121,6 +121,7 @@ typedef struct {
     double rest_ms;             /* ... for this long (OCV initialisation) */
     double soc_init_pct;        /* >= 0: without a valid state, start both packs here instead of OCV */
     double persist_interval_ms; /* bms_out_t.persist_now this often */
+    double journal_soc_pct;     /* bms_out_t.journal_now when a SOC moved this much (% of capacity) */
 } bms_cfg_t;
 
 /* PLANT_PackSense, one pack. */
@@ -170,7 +171,8 @@ typedef struct {
     uint16_t fault_count;
     /* events for the shell */
     bool swap_event;  /* a swap completed in this step (the shell reports it) */
-    bool persist_now; /* write bms_snapshot() now */
+    bool persist_now; /* write bms_snapshot() to the state file now (durable, fsync) */
+    bool journal_now; /* write bms_snapshot() to the journal now (cheap, no fsync: survives a kill -9) */
     uint32_t swaps;   /* completed swaps, persisted */
     uint32_t swap_aborts;
 } bms_out_t;
@@ -233,6 +235,10 @@ typedef struct {
     uint64_t low_since_us;
     uint64_t last_swap_us; /* or the first step */
     uint64_t last_persist_us;
+    /* what the last persist or journal request carried: a journal entry is due when it has moved */
+    bool saved_set;
+    double saved_soc[BMS_PACKS];
+    int saved_pref;
     bool in_service_once; /* a configuration has been completed since start */
     bool fallback;        /* last step's charge went to the discharge pack */
     bool swap_done;       /* a swap completed in this step */

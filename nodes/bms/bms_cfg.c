@@ -108,7 +108,9 @@ const param_def_t bms_param_defs[] = {
     GEN_ROW("soc_init_pct", soc_init_pct, -1, -1, 100, false,
             "without a valid state file: -1 = SOC from the rested OCV; 0..100 = start both packs here, %"),
     GEN_ROW("persist_interval_ms", persist_interval_ms, 2000, 10, 3600000, false,
-            "state file written this often (a kill -9 loses at most this much counting), ms"),
+            "state file written this often (durable: what a power loss loses at most), ms"),
+    GEN_ROW("journal_soc_pct", journal_soc_pct, 0.002, 0, 1, false,
+            "journal entry when a SOC moved this much (what a kill -9 loses at most; 0 = every change), %"),
     PACK_ROWS("a_", 0, "A"),
     PACK_ROWS("b_", 1, "B"),
 };

@@ -8,7 +8,10 @@
  * $STATE_DIRECTORY/bms.state under systemd): read at start (missing, corrupt
  * or wrong version -> a warning naming the file and the reason, then OCV
  * initialisation), written atomically whenever the logic asks
- * (persist_interval_ms) and on SIGTERM/SIGINT.
+ * (persist_interval_ms, a swap) and on SIGTERM/SIGINT. Between those writes
+ * the journal beside it (bms_state.h) gets an entry whenever the state moved
+ * (journal_soc_pct), so a kill -9 loses almost nothing; at start the newest
+ * good copy of the two wins.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -16,6 +19,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <linux/can.h>
 
@@ -38,7 +42,10 @@ typedef struct {
     bms_io_t io;
     bms_out_t out;
     char state_path[PATH_MAX];
+    char journal_path[PATH_MAX];
+    int journal_fd;           /* -1: no journal (no state file, or it could not be opened) */
     bool state_write_failing; /* log a failing write once, and its recovery */
+    bool journal_failing;
     /* what was last logged, to log changes only */
     unsigned last_faults[BMS_PACKS];
     ecbs_bms_heartbeat_state_t last_hb;
@@ -46,7 +53,7 @@ typedef struct {
     bool last_fallback;
 } bms_node_t;
 
-static bms_node_t node;
+static bms_node_t node = { .journal_fd = -1 };
 
 /* The DBC's receiver list for BMS (the lockstep's sync and EBC_Ack are added by the shell). */
 static struct can_filter filters[ECBS_BMS_RX_COUNT];
@@ -66,9 +73,9 @@ static int on_option(void *ctx, int opt, const char *arg, char *err, size_t err_
         snprintf(err, err_len, "--state-file: empty file name");
         return -EINVAL;
     }
-    if (strlen(arg) + sizeof(BMS_STATE_PREV_SUFFIX) > sizeof(n->state_path)) {
+    if (strlen(arg) + sizeof(BMS_JOURNAL_SUFFIX) > sizeof(n->state_path)) {
         snprintf(err, err_len, "--state-file '%s': want a file name shorter than %zu bytes", arg,
-                 sizeof(n->state_path) - sizeof(BMS_STATE_PREV_SUFFIX));
+                 sizeof(n->state_path) - sizeof(BMS_JOURNAL_SUFFIX));
         return -EINVAL;
     }
     snprintf(n->state_path, sizeof(n->state_path), "%s", arg);
@@ -114,6 +121,25 @@ static void persist(bms_node_t *n, const char *why)
               snap.soc[0] * 100.0, snap.soc[1] * 100.0);
 }
 
+/* A journal entry: one pwrite(), no fsync (bms_state.h). A failure is logged once; the state file goes on. */
+static void journal(bms_node_t *n)
+{
+    bms_snapshot_t snap;
+    char err[PATH_MAX + 128];
+
+    if (n->journal_fd < 0 || !bms_snapshot(&n->s, &snap))
+        return;
+    if (bms_journal_write(n->journal_fd, &snap, err, sizeof(err)) != 0) {
+        if (!n->journal_failing)
+            log_warn("%s not written: %s", n->journal_path, err);
+        n->journal_failing = true;
+        return;
+    }
+    if (n->journal_failing)
+        log_info("%s written again", n->journal_path);
+    n->journal_failing = false;
+}
+
 /* Where SOC comes from without a valid state. */
 static const char *init_source(const bms_node_t *n)
 {
@@ -140,22 +166,45 @@ static void restore(bms_node_t *n)
 
     if (rc == 0 && from_prev)
         log_warn("state file unusable: %s", err);
-    if (rc == -ENOENT) {
-        log_warn("%s; SOC from %s", err, init_source(n));
+    else if (rc != 0 && rc != -ENOENT)
+        log_warn("state file unusable: %s", err);
+    /* The journal is newer than the state file when the process was killed between two writes of it. */
+    bms_snapshot_t jsnap;
+    char jerr[2 * PATH_MAX + 256];
+    const int jrc = bms_journal_read(n->journal_path, &jsnap, jerr, sizeof(jerr));
+    const char *from = from_prev ? "the previous copy" : n->state_path;
+
+    if (jerr[0] != '\0')
+        log_warn("journal unusable: %s", jerr);
+    if (jrc == 0 && (rc != 0 || jsnap.seq > snap.seq)) {
+        snap = jsnap;
+        from = n->journal_path;
+    } else if (rc == -ENOENT && jrc == -ENOENT) {
+        log_warn("%s; SOC from %s", err, init_source(n)); /* a first start */
         return;
-    }
-    if (rc != 0) {
-        log_warn("state file unusable: %s; SOC from %s", err, init_source(n));
+    } else if (rc != 0) {
+        log_warn("no usable state (state file, its previous copy, journal); SOC from %s", init_source(n));
         return;
     }
     if (bms_restore(&n->s, &snap) != 0) {
-        log_warn("state file %s: values out of range (SOC A %g, B %g, discharge pack %d); SOC from %s",
-                 n->state_path, snap.soc[0], snap.soc[1], snap.discharge_pack, init_source(n));
+        log_warn("state from %s: values out of range (SOC A %g, B %g, discharge pack %d); SOC from %s", from,
+                 snap.soc[0], snap.soc[1], snap.discharge_pack, init_source(n));
         return;
     }
     log_info("state restored from %s: seq %llu, SOC A %.2f %%, B %.2f %%, pack %c discharging, %u swaps",
-             n->state_path, (unsigned long long)snap.seq, snap.soc[0] * 100.0, snap.soc[1] * 100.0,
+             from, (unsigned long long)snap.seq, snap.soc[0] * 100.0, snap.soc[1] * 100.0,
              pack_letter(snap.discharge_pack), snap.swaps);
+}
+
+static void open_journal(bms_node_t *n)
+{
+    char err[PATH_MAX + 128];
+
+    if (n->journal_path[0] == '\0')
+        return;
+    n->journal_fd = bms_journal_open(n->journal_path, err, sizeof(err));
+    if (n->journal_fd < 0)
+        log_warn("no journal (a kill -9 loses up to persist_interval_ms of counting): %s", err);
 }
 
 static int on_start(void *ctx, node_daemon_t *d)
@@ -175,12 +224,19 @@ static int on_start(void *ctx, node_daemon_t *d)
         log_error("BMS I/O set-up failed: %s", strerror(-rc));
         return rc;
     }
+    /* (--state-file keeps room for the suffix) */
+    if (n->state_path[0] != '\0' &&
+        (size_t)snprintf(n->journal_path, sizeof(n->journal_path), "%s%s", n->state_path,
+                         BMS_JOURNAL_SUFFIX) >= sizeof(n->journal_path))
+        n->journal_path[0] = '\0';
     restore(n);
+    open_journal(n);
     n->last_hb = ECBS_BMS_HEARTBEAT_STATE_INIT;
     n->last_dsg = n->last_chg = BMS_NONE;
-    log_info("packs %.1f Ah / %.1f Ah, swap band %.1f %%, dwell %.0f s, persist every %.0f ms",
+    log_info("packs %.1f Ah / %.1f Ah, swap band %.1f %%, dwell %.0f s, persist every %.0f ms, journal every "
+             "%g %% of SOC",
              bms_capacity_Ah(&n->cfg, 0), bms_capacity_Ah(&n->cfg, 1), n->cfg.swap_band_pct,
-             n->cfg.swap_dwell_s, n->cfg.persist_interval_ms);
+             n->cfg.swap_dwell_s, n->cfg.persist_interval_ms, n->cfg.journal_soc_pct);
     return 0;
 }
 
@@ -243,7 +299,9 @@ static void on_tick(void *ctx, uint64_t now_us, node_tx_t *tx)
         (void)node_tx_send(tx, &frames[i]);
     report(n);
     if (n->out.persist_now)
-        persist(n, "periodic");
+        persist(n, n->out.swap_event ? "after a swap" : "periodic");
+    else if (n->out.journal_now)
+        journal(n);
 }
 
 /* On the way out: keep the count, and leave the packs the way the plant's watchdog would (it opens them). */
@@ -253,6 +311,9 @@ static void on_stop(void *ctx, node_tx_t *tx)
     (void)tx;
 
     persist(n, "at stop");
+    if (n->journal_fd >= 0)
+        close(n->journal_fd);
+    n->journal_fd = -1;
     log_info(
         "stopping: SOC A %.2f %%, B %.2f %%, %u swaps (%u aborted), regen %.3f Ah / %.2f Wh, solar %.3f Ah / "
         "%.2f Wh, %u fault events, %u rx errors",

@@ -403,6 +403,24 @@ int bms_state_write(const char *path, const bms_snapshot_t *snap, char *err, siz
     return 0;
 }
 
+/* Up to @cap bytes of @fd into @buf (*@len of them); -1 with errno on a read error. */
+static int read_upto(int fd, char *buf, size_t cap, size_t *len)
+{
+    *len = 0;
+    while (*len < cap) {
+        const ssize_t n = read(fd, buf + *len, cap - *len);
+
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0)
+            return -1;
+        if (n == 0)
+            break;
+        *len += (size_t)n;
+    }
+    return 0;
+}
+
 int bms_state_read(const char *path, bms_snapshot_t *snap, char *err, size_t err_len)
 {
     char buf[BMS_STATE_MAX_BYTES + 1];
@@ -416,22 +434,11 @@ int bms_state_read(const char *path, bms_snapshot_t *snap, char *err, size_t err
         }
         return fail_errno(err, err_len, "open", path);
     }
-    for (;;) {
-        const ssize_t n = read(fd, buf + len, sizeof(buf) - len);
+    if (read_upto(fd, buf, sizeof(buf), &len) < 0) {
+        const int rc = fail_errno(err, err_len, "read", path);
 
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n < 0) {
-            const int rc = fail_errno(err, err_len, "read", path);
-
-            close(fd);
-            return rc;
-        }
-        if (n == 0)
-            break;
-        len += (size_t)n;
-        if (len == sizeof(buf))
-            break;
+        close(fd);
+        return rc;
     }
     close(fd);
     if (len > BMS_STATE_MAX_BYTES) {
@@ -469,5 +476,83 @@ int bms_state_load(const char *path, bms_snapshot_t *snap, bool *from_prev, char
         errmsg(err, err_len, 0, "%s", first);
     else
         errmsg(err, err_len, 0, "%s; and the previous copy: %s", first, second);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ journal */
+
+int bms_journal_open(const char *path, char *err, size_t err_len)
+{
+    const int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+
+    if (fd < 0)
+        return fail_errno(err, err_len, "open", path);
+    return fd;
+}
+
+int bms_journal_write(int fd, const bms_snapshot_t *snap, char *err, size_t err_len)
+{
+    char slot[BMS_JOURNAL_SLOT_BYTES] = { 0 }; /* the NUL padding ends the text */
+    const int len = bms_state_format(snap, slot, sizeof(slot));
+
+    if (len < 0 || (size_t)len >= sizeof(slot)) {
+        errmsg(err, err_len, 0, "journal: state does not fit a %d-byte slot", BMS_JOURNAL_SLOT_BYTES);
+        return -ENOSPC;
+    }
+    const off_t at = (off_t)(snap->seq % BMS_JOURNAL_SLOTS) * BMS_JOURNAL_SLOT_BYTES;
+    ssize_t n;
+
+    do
+        n = pwrite(fd, slot, sizeof(slot), at);
+    while (n < 0 && errno == EINTR);
+    if (n != (ssize_t)sizeof(slot)) {
+        if (n >= 0)
+            errno = EIO;
+        return fail_errno(err, err_len, "write", "journal");
+    }
+    return 0;
+}
+
+int bms_journal_read(const char *path, bms_snapshot_t *snap, char *err, size_t err_len)
+{
+    char buf[BMS_JOURNAL_SLOTS * BMS_JOURNAL_SLOT_BYTES];
+    size_t len = 0, pos = 0;
+    const int fd = open(path, O_RDONLY | O_CLOEXEC);
+
+    if (err_len > 0)
+        err[0] = '\0';
+    if (fd < 0)
+        return errno == ENOENT ? -ENOENT : fail_errno(err, err_len, "open", path);
+    if (read_upto(fd, buf, sizeof(buf), &len) < 0) {
+        const int rc = fail_errno(err, err_len, "read", path);
+
+        close(fd);
+        return rc;
+    }
+    close(fd);
+    memset(buf + len, 0, sizeof(buf) - len); /* a slot the file does not reach was never written */
+    int rc = -ENOENT;
+
+    for (int k = 0; k < BMS_JOURNAL_SLOTS; k++) {
+        const char *text = buf + (size_t)k * BMS_JOURNAL_SLOT_BYTES;
+        const char *nul = memchr(text, '\0', BMS_JOURNAL_SLOT_BYTES);
+        const size_t n = nul != NULL ? (size_t)(nul - text) : BMS_JOURNAL_SLOT_BYTES;
+        bms_snapshot_t s;
+        char why[200];
+
+        if (n == 0)
+            continue; /* never written */
+        if (bms_state_parse(text, n, &s, why, sizeof(why)) != 0) {
+            if (rc == -ENOENT)
+                rc = -EBADMSG;
+            if (pos < err_len)
+                pos += (size_t)snprintf(err + pos, err_len - pos, "%s%s slot %d: %s", pos ? "; " : "", path,
+                                        k, why);
+            continue;
+        }
+        if (rc != 0 || s.seq > snap->seq)
+            *snap = s;
+        rc = 0;
+    }
     return rc;
 }

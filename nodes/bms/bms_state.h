@@ -72,4 +72,30 @@ int bms_state_read(const char *path, bms_snapshot_t *snap, char *err, size_t err
  */
 int bms_state_load(const char *path, bms_snapshot_t *snap, bool *from_prev, char *err, size_t err_len);
 
+/*
+ * The journal, "<path>.journal": what a kill -9 would otherwise lose between two writes of the state file.
+ * Two slots of BMS_JOURNAL_SLOT_BYTES, each the state file's text (with its checksum) padded with NUL bytes;
+ * an entry goes to slot seq % 2 by one pwrite() without fsync(). A killed process cannot lose what the kernel
+ * already has, and the page cache takes the writes, so the storage sees the kernel's periodic write-back of
+ * one page, not every entry. A slot torn by a power loss fails its checksum and the other slot (one entry
+ * older) or the state file is used; whichever good copy has the highest seq wins.
+ */
+#define BMS_JOURNAL_SUFFIX     ".journal"
+#define BMS_JOURNAL_SLOT_BYTES 1024
+#define BMS_JOURNAL_SLOTS      2
+
+/* bms_journal_open() - open (create) the journal @path for writing. Return: the fd, or -errno (@err says). */
+int bms_journal_open(const char *path, char *err, size_t err_len);
+
+/* bms_journal_write() - @snap into its slot of the journal @fd. Return: 0 or -errno (@err says). */
+int bms_journal_write(int fd, const bms_snapshot_t *snap, char *err, size_t err_len);
+
+/*
+ * bms_journal_read() - the newest good slot of the journal @path into @snap.
+ * Return: 0; -ENOENT when there is no journal or no slot was ever written; -EBADMSG when no written slot is
+ * good; other -errno from open/read. @err (may be NULL) names the path and each written slot that is not
+ * good, and why (empty when every written slot is good).
+ */
+int bms_journal_read(const char *path, bms_snapshot_t *snap, char *err, size_t err_len);
+
 #endif /* ECBS_BMS_STATE_H */

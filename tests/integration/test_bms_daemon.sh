@@ -12,13 +12,14 @@
 #      (A 76.76 V = 20 x 3.838 V -> 50 %, B 80.52 V = 20 x 4.026 V -> 80 %);
 #      the fuller B discharges, A charges; B then carries 30 A and A takes
 #      10 A of solar; kill -9 after tick 180.
-#   2  restart on the same state file: "state restored", SOC continues from the
-#      last persisted value, which is within one interval's charge
-#      (30 A x 0.5 s = 4.17 mAh = 0.42 % of 1 Ah) of the SOC at the kill and
-#      nowhere near the OCV value; solar counted separately (regen 0);
-#      SIGTERM -> exit 0 and a final write matching the last reported SOC.
-#   3  a corrupt state file and previous copy (one digit changed): the warning names the file and
-#      "checksum", the daemon survives, initialises from OCV (B 80 % again),
+#   2  restart on the same state file and its journal: the state file holds a value within one
+#      interval's charge (30 A x 0.5 s = 4.17 mAh = 0.42 % of 1 Ah) of the SOC at the kill; the journal,
+#      written whenever SOC moved 0.002 % (every tick at 30 A on 1 Ah), is newer: "state restored from
+#      ...journal", and SOC continues from the SOC at the kill (within the last status's age), nowhere near
+#      the OCV value; solar counted separately (regen 0); SIGTERM -> exit 0 and a final write matching the
+#      last reported SOC.
+#   3  a corrupt state file, previous copy and journal (one digit changed): the warnings name the file,
+#      "checksum" and the journal, the daemon survives, initialises from OCV (B 80 % again),
 #      runs and acks.
 #   4  real time (no --lockstep) with no plant: BMS_Limits at about 100 /s, all
 #      zero, heartbeat INIT, then FAULT/BOTH_PACKS once SENSE latches; SIGTERM exits 0 and, as no SOC was
@@ -193,12 +194,15 @@ kill "$SW_PID" 2>/dev/null
 start_swlog # the contactors' own watchdog opened them while the BMS was gone
 bus_from=$(($(wc -l <"$tmp/bus.log") + 1))
 start_bms run2
-grep -q "state restored" "$tmp/run2.err" || fail "restart did not restore the state: $(cat "$tmp/run2.err")"
+grep -q "state restored from $STATE.journal" "$tmp/run2.err" ||
+    fail "restart did not restore the state from the journal: $(cat "$tmp/run2.err")"
 echo "ok: $(grep -m1 -o "state restored.*" "$tmp/run2.err")"
 run_ticks 181 230 1
 j=$(decode "$bus_from")
 soc_rs=$(first_soc "$j" 1 B)
-near "$soc_rs" "$file_b" 0.05 || fail "after the restart B reports $soc_rs %, the state file had $file_b %"
+# the last status before the kill is up to 10 ticks old (B's half every 100 ms): 10 x 0.0083 % below it
+awk -v r="$soc_rs" -v k="$soc_kill" 'BEGIN { exit !(r <= k + 0.01 && r >= k - 0.1) }' ||
+    fail "after the restart B reports $soc_rs %, at the kill it was $soc_kill % (the state file had $file_b %)"
 awk -v r="$soc_rs" 'BEGIN { exit !(r < 79.5) }' || fail "after the restart B is $soc_rs %: looks like OCV, not the count"
 soc_end=$(last_soc "$j" 1 B)
 awk -v a="$soc_rs" -v b="$soc_end" 'BEGIN { exit !(b < a - 0.15) }' || fail "SOC B did not keep counting down: $soc_rs -> $soc_end"
@@ -220,16 +224,20 @@ awk -v s="$solar_ah" -v r="$regen_ah" 'BEGIN { exit !(s >= 0.0028 && s <= 0.0045
 echo "ok: solar counted separately: $solar_ah Ah, regen $regen_ah Ah"
 
 # ---- run 3: corrupt state file ----------------------------------------------
-# Both copies corrupt (the file and the one before the last write, "$STATE.prev"): no good state at all.
+# Every copy corrupt (the file, the one before the last write "$STATE.prev", the journal): no good state.
 [[ -f $STATE.prev ]] || fail "no previous copy $STATE.prev after two runs"
-sed -i 's/^soc_b 0\.\(.\)/soc_b 0.9/' "$STATE" "$STATE.prev"
+[[ -f $STATE.journal ]] || fail "no journal $STATE.journal after two runs"
+sed -i 's/^soc_b 0\.\(.\)/soc_b 0.9/' "$STATE" "$STATE.prev" "$STATE.journal"
 kill "$SW_PID" 2>/dev/null
 start_swlog
 bus_from=$(($(wc -l <"$tmp/bus.log") + 1))
 start_bms run3
 grep -q "state file unusable" "$tmp/run3.err" && grep -q "checksum" "$tmp/run3.err" && grep -q "$STATE" "$tmp/run3.err" ||
     fail "the corrupt state file was not reported with its name and the checksum: $(cat "$tmp/run3.err")"
+grep -q "journal unusable: $STATE.journal slot" "$tmp/run3.err" ||
+    fail "the corrupt journal was not reported: $(cat "$tmp/run3.err")"
 echo "ok: $(grep -m1 -o "state file unusable.*" "$tmp/run3.err")"
+echo "ok: $(grep -m1 -o "journal unusable.*" "$tmp/run3.err")"
 run_ticks 231 300 0
 j=$(decode "$bus_from")
 soc_b3=$(last_soc "$j" 1 B)

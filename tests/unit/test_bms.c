@@ -57,6 +57,9 @@ typedef struct {
     uint64_t swap_t_us[64];
     int swap_dsg[64]; /* the discharge pack after each swap */
     int persists;
+    int journals;
+    double journal_soc[BMS_PACKS]; /* the logic's SOC at the last journal or persist request */
+    double journal_gap_max;        /* the largest SOC step the logic counted without a request */
 } fx_t;
 
 static void fx_defaults(fx_t *f)
@@ -156,8 +159,20 @@ static void fx_step(fx_t *f)
         f->swap_dsg[f->swap_events] = f->out.discharge_pack;
         f->swap_events++;
     }
+    if (f->out.swap_event)
+        assert_true(f->out.persist_now); /* the new roles go to the state file at once */
     if (f->out.persist_now)
         f->persists++;
+    if (f->out.journal_now)
+        f->journals++;
+    for (int p = 0; p < BMS_PACKS; p++) {
+        const double soc = f->out.pack[p].soc_pct / 100.0;
+
+        if (f->out.persist_now || f->out.journal_now)
+            f->journal_soc[p] = soc;
+        else if (fabs(soc - f->journal_soc[p]) > f->journal_gap_max)
+            f->journal_gap_max = fabs(soc - f->journal_soc[p]);
+    }
     f->t_us += STEP_us;
 }
 
@@ -1028,6 +1043,53 @@ static void test_persist_requests(void **state)
     assert_int_equal(f.persists, 20);
 }
 
+/*
+ * Journal requests between the persists. Cases: at rest (no current) none; 30 A out of the discharge pack
+ * (30 Ah) for 10 s moves its SOC by 0.278 %, 0.000278 % a step: a request at every 8th step (0.00222 %),
+ * 125 in all, 5 of them the persists; the counted SOC never 0.002 % ahead of the last request; every
+ * request one sequence number; journal_soc_pct = 0: an entry at every step the SOC
+ * moved. (A swap asks for the state file at once: fx_step() checks it in every test.)
+ */
+static void test_journal_requests(void **state)
+{
+    (void)state;
+    fx_t f;
+    bms_snapshot_t snap;
+
+    fx_defaults(&f);
+    fx_start_restored(&f, A);
+    f.journals = 0;
+    fx_run_ms(&f, 1000);
+    assert_int_equal(f.journals, 0);
+
+    fx_defaults(&f);
+    fx_start_restored(&f, A);
+    f.demand_A = 30.0;
+    f.journals = f.persists = 0;
+    f.journal_gap_max = 0.0;
+    for (int p = 0; p < BMS_PACKS; p++)
+        f.journal_soc[p] = f.out.pack[p].soc_pct / 100.0;
+    const uint64_t seq0 = f.s.seq;
+
+    fx_run_ms(&f, 10000);
+    const double step = 30.0 * 0.01 / 3600.0 / 30.0; /* one step's count, as a fraction */
+
+    /* the band is crossed at the 8th step of 0.000278 %: 1000 steps, 125 requests (5 of them persists) */
+    assert_int_equal(f.persists, 5);
+    assert_true(f.journals >= 119 && f.journals <= 121);
+    assert_true(f.journal_gap_max < 0.00002 && f.journal_gap_max > 0.00002 - 2 * step);
+    assert_true(bms_snapshot(&f.s, &snap));
+    assert_int_equal(snap.seq, seq0 + (uint64_t)(f.journals + f.persists));
+
+    fx_defaults(&f);
+    f.cfg.journal_soc_pct = 0.0;
+    fx_start_restored(&f, A);
+    f.demand_A = 30.0;
+    f.journals = f.persists = 0;
+    fx_run_ms(&f, 1000);
+    assert_int_equal(f.journals + f.persists, 100);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1050,6 +1112,7 @@ int main(void)
         cmocka_unit_test(test_fallback),
         cmocka_unit_test(test_solar),
         cmocka_unit_test(test_persist_requests),
+        cmocka_unit_test(test_journal_requests),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -79,6 +79,8 @@ static int teardown(void **state)
     unlink(p);
     snprintf(p, sizeof(p), "%s.prev", t->path);
     unlink(p);
+    snprintf(p, sizeof(p), "%s.journal", t->path);
+    unlink(p);
     rmdir(t->dir);
     free(t);
     return 0;
@@ -488,6 +490,8 @@ static void test_node_startup(void **state)
 
     snprintf(prev, sizeof(prev), "%s.prev", t->path); /* no good copy at all (the fallback: its own test) */
     assert_int_equal(unlink(prev), 0);
+    snprintf(prev, sizeof(prev), "%s.journal", t->path); /* (nor the journal's: test_journal) */
+    unlink(prev);
 
     assert_int_equal(desc->on_start(desc->ctx, &d), 0);
     sent_frames = 0;
@@ -599,6 +603,90 @@ static void test_torn_write_previous_copy(void **state)
     assert_int_equal(bms_state_load(t->path, &got, &from_prev, err, sizeof(err)), -ENOENT);
 }
 
+/* Overwrite @n bytes at @off of @path with 'x' (a torn or garbled slot). */
+static void garble(const char *path, long off, size_t n)
+{
+    FILE *f = fopen(path, "r+b");
+
+    assert_non_null(f);
+    assert_int_equal(fseek(f, off, SEEK_SET), 0);
+    for (size_t i = 0; i < n; i++)
+        fputc('x', f);
+    fclose(f);
+}
+
+/*
+ * The journal. Cases: none there: -ENOENT; entries with seq 8 and 9 go to slots 0 and 1, the newest (9) is
+ * read back bit for bit; slot 1 torn (garbled in the middle): slot 0's entry (seq 8), the slot named with
+ * the checksum in the message; both torn: -EBADMSG naming both; the node shell with a state file at seq 5
+ * and a journal entry at seq 9: on_start continues from the journal's SOC (the newer), and with the journal
+ * at seq 4 from the state file's.
+ */
+static void test_journal(void **state)
+{
+    tmp_t *t = *state;
+    bms_snapshot_t a, b, got;
+    char err[600], jpath[160];
+
+    snprintf(jpath, sizeof(jpath), "%s.journal", t->path);
+    assert_int_equal(bms_journal_read(jpath, &got, err, sizeof(err)), -ENOENT);
+    sample(&a);
+    a.seq = 8;
+    b = a;
+    b.seq = 9;
+    b.soc[0] = 0.25;
+    const int fd = bms_journal_open(jpath, err, sizeof(err));
+
+    assert_true(fd >= 0);
+    assert_int_equal(bms_journal_write(fd, &a, err, sizeof(err)), 0);
+    assert_int_equal(bms_journal_write(fd, &b, err, sizeof(err)), 0);
+    close(fd);
+    assert_int_equal(bms_journal_read(jpath, &got, err, sizeof(err)), 0);
+    assert_string_equal(err, "");
+    assert_memory_equal(&got, &b, sizeof(b));
+
+    garble(jpath, BMS_JOURNAL_SLOT_BYTES + 100, 20);
+    assert_int_equal(bms_journal_read(jpath, &got, err, sizeof(err)), 0);
+    assert_true(got.seq == 8 && got.soc[0] == a.soc[0]);
+    assert_non_null(strstr(err, "slot 1"));
+    assert_non_null(strstr(err, "checksum"));
+    garble(jpath, 50, 20);
+    assert_int_equal(bms_journal_read(jpath, &got, err, sizeof(err)), -EBADMSG);
+    assert_non_null(strstr(err, "slot 0"));
+    assert_non_null(strstr(err, "slot 1"));
+
+    /* through the shell: the newest good copy wins */
+    static node_daemon_t d;
+    const node_desc_t *desc = bms_node_desc();
+    node_tx_t tx = { .send = fake_send };
+    char *argv[] = { "ecbs-bms", "-q", "-q", "--state-file", t->path, NULL };
+    bms_snapshot_t file;
+
+    memset(&file, 0, sizeof(file));
+    file.seq = 5;
+    file.soc[0] = 0.40;
+    file.soc[1] = 0.70;
+    for (int newer = 1; newer >= 0; newer--) {
+        bms_snapshot_t j = file;
+
+        assert_int_equal(bms_state_write(t->path, &file, err, sizeof(err)), 0); /* (on_stop wrote it) */
+
+        j.seq = newer ? 9 : 4;
+        j.soc[0] = 0.33;
+        unlink(jpath);
+        const int jfd = bms_journal_open(jpath, err, sizeof(err));
+
+        assert_true(jfd >= 0);
+        assert_int_equal(bms_journal_write(jfd, &j, err, sizeof(err)), 0);
+        close(jfd);
+        assert_int_equal(node_setup(&d, 5, argv, err, sizeof(err)), 0);
+        assert_int_equal(desc->on_start(desc->ctx, &d), 0);
+        desc->on_tick(desc->ctx, 1000000000u, &tx);
+        assert_true(fabs(bms_node_out()->pack[0].soc_pct - (newer ? 33.0 : 40.0)) < 1e-9);
+        desc->on_stop(desc->ctx, &tx);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -614,6 +702,7 @@ int main(void)
         cmocka_unit_test(test_node_options),
         cmocka_unit_test_setup_teardown(test_node_startup, setup, teardown),
         cmocka_unit_test_setup_teardown(test_node_reload, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_journal, setup, teardown),
     };
 
     return cmocka_run_group_tests(tests, NULL, NULL);
