@@ -66,112 +66,152 @@ int dbc_fail_nomem(parser_t *p)
     return p->status;
 }
 
+/* Character classes by table: one look-up per character instead of a chain of comparisons. */
+enum { C_SPACE = 1, C_IDENT = 2, C_DIGIT = 4 };
+
+static const unsigned char char_class[256] = {
+    [' '] = C_SPACE, ['\t'] = C_SPACE, ['\r'] = C_SPACE, ['\n'] = C_SPACE, ['\f'] = C_SPACE, ['\v'] = C_SPACE,
+    ['_'] = C_IDENT, ['A'] = C_IDENT,  ['B'] = C_IDENT,  ['C'] = C_IDENT,  ['D'] = C_IDENT,  ['E'] = C_IDENT,
+    ['F'] = C_IDENT, ['G'] = C_IDENT,  ['H'] = C_IDENT,  ['I'] = C_IDENT,  ['J'] = C_IDENT,  ['K'] = C_IDENT,
+    ['L'] = C_IDENT, ['M'] = C_IDENT,  ['N'] = C_IDENT,  ['O'] = C_IDENT,  ['P'] = C_IDENT,  ['Q'] = C_IDENT,
+    ['R'] = C_IDENT, ['S'] = C_IDENT,  ['T'] = C_IDENT,  ['U'] = C_IDENT,  ['V'] = C_IDENT,  ['W'] = C_IDENT,
+    ['X'] = C_IDENT, ['Y'] = C_IDENT,  ['Z'] = C_IDENT,  ['a'] = C_IDENT,  ['b'] = C_IDENT,  ['c'] = C_IDENT,
+    ['d'] = C_IDENT, ['e'] = C_IDENT,  ['f'] = C_IDENT,  ['g'] = C_IDENT,  ['h'] = C_IDENT,  ['i'] = C_IDENT,
+    ['j'] = C_IDENT, ['k'] = C_IDENT,  ['l'] = C_IDENT,  ['m'] = C_IDENT,  ['n'] = C_IDENT,  ['o'] = C_IDENT,
+    ['p'] = C_IDENT, ['q'] = C_IDENT,  ['r'] = C_IDENT,  ['s'] = C_IDENT,  ['t'] = C_IDENT,  ['u'] = C_IDENT,
+    ['v'] = C_IDENT, ['w'] = C_IDENT,  ['x'] = C_IDENT,  ['y'] = C_IDENT,  ['z'] = C_IDENT,  ['0'] = C_DIGIT,
+    ['1'] = C_DIGIT, ['2'] = C_DIGIT,  ['3'] = C_DIGIT,  ['4'] = C_DIGIT,  ['5'] = C_DIGIT,  ['6'] = C_DIGIT,
+    ['7'] = C_DIGIT, ['8'] = C_DIGIT,  ['9'] = C_DIGIT,
+};
+
+static bool is_class(char c, unsigned cls)
+{
+    return (char_class[(unsigned char)c] & cls) != 0;
+}
+
 static bool is_ident_start(char c)
 {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
+    return is_class(c, C_IDENT);
 }
 
 bool dbc_is_digit(char c)
 {
-    return c >= '0' && c <= '9';
+    return is_class(c, C_DIGIT);
 }
 
-static char peek_char(const parser_t *p, size_t k)
+/*
+ * The lexer scans with a pointer into the NUL-terminated source (every look-ahead stops at the NUL, so
+ * reading up to it is always safe) and moves the position once per run of characters: a token of an
+ * identifier, a number or a punctuation mark holds no newline, so its column is its start plus its length.
+ * Only whitespace and strings, which may hold newlines, count lines character by character. (Under the
+ * fuzzer's instrumentation a per-character helper with a bounds loop was most of the parse.)
+ */
+static void skip_to(parser_t *p, const char *to)
 {
-    /* The source is NUL-terminated, so reading up to the NUL is always safe. */
-    for (size_t i = 0; i < k; i++)
-        if (p->src[p->pos + i] == '\0')
-            return '\0';
-    return p->src[p->pos + k];
-}
-
-static void advance_char(parser_t *p)
-{
-    if (p->src[p->pos] == '\n') {
-        p->line++;
-        p->column = 1;
-    } else {
-        p->column++;
+    for (const char *c = p->src + p->pos; c < to; c++) {
+        if (*c == '\n') {
+            p->line++;
+            p->column = 1;
+        } else {
+            p->column++;
+        }
     }
-    p->pos++;
+    p->pos = (size_t)(to - p->src);
+}
+
+/* The same over characters known to hold no newline. */
+static void skip_flat(parser_t *p, const char *to)
+{
+    const size_t n = (size_t)(to - (p->src + p->pos));
+
+    p->column += (int)n;
+    p->pos += n;
+}
+
+static bool is_space(char c)
+{
+    return is_class(c, C_SPACE);
+}
+
+/* Past a number's digits, fraction and exponent, from @c (a sign or the first digit). */
+static const char *scan_number(const char *c)
+{
+    c++; /* sign or first digit */
+    while (dbc_is_digit(*c) || *c == '.')
+        c++;
+    if ((*c == 'e' || *c == 'E') &&
+        (dbc_is_digit(c[1]) || ((c[1] == '-' || c[1] == '+') && dbc_is_digit(c[2])))) {
+        c += 2;
+        while (dbc_is_digit(*c))
+            c++;
+    }
+    return c;
 }
 
 /* Reads the next token into p->ahead. An unterminated string is an error. */
 void dbc_lex(parser_t *p)
 {
     tok_t *t = &p->ahead;
+    const char *c = p->src + p->pos;
+
     for (;;) {
-        char c = peek_char(p, 0);
-        if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
-            advance_char(p);
-        } else if (c == '/' && peek_char(p, 1) == '/') {
+        if (is_space(*c)) {
+            c++;
+        } else if (c[0] == '/' && c[1] == '/') {
             /* Not DBC, but some generators write // comments: skip to end of line. */
-            while (peek_char(p, 0) != '\0' && peek_char(p, 0) != '\n')
-                advance_char(p);
+            while (*c != '\0' && *c != '\n')
+                c++;
         } else {
             break;
         }
     }
+    skip_to(p, c);
     t->line = p->line;
     t->column = p->column;
-    t->text = p->src + p->pos;
+    t->text = c;
     t->len = 0;
-    char c = peek_char(p, 0);
-    if (c == '\0') {
+    if (*c == '\0') {
         t->kind = TOK_EOF;
         return;
     }
-    if (is_ident_start(c)) {
-        while (is_ident_start(peek_char(p, 0)) || dbc_is_digit(peek_char(p, 0)))
-            advance_char(p);
+    if (is_ident_start(*c)) {
+        while (is_class(*c, C_IDENT | C_DIGIT))
+            c++;
         t->kind = TOK_IDENT;
-    } else if (dbc_is_digit(c) ||
-               ((c == '-' || c == '+') && (dbc_is_digit(peek_char(p, 1)) ||
-                                           (peek_char(p, 1) == '.' && dbc_is_digit(peek_char(p, 2)))))) {
-        advance_char(p); /* sign or first digit */
-        while (dbc_is_digit(peek_char(p, 0)) || peek_char(p, 0) == '.')
-            advance_char(p);
-        if ((peek_char(p, 0) == 'e' || peek_char(p, 0) == 'E') &&
-            (dbc_is_digit(peek_char(p, 1)) ||
-             ((peek_char(p, 1) == '-' || peek_char(p, 1) == '+') && dbc_is_digit(peek_char(p, 2))))) {
-            advance_char(p);
-            advance_char(p);
-            while (dbc_is_digit(peek_char(p, 0)))
-                advance_char(p);
-        }
+    } else if (dbc_is_digit(*c) ||
+               ((*c == '-' || *c == '+') && (dbc_is_digit(c[1]) || (c[1] == '.' && dbc_is_digit(c[2]))))) {
+        c = scan_number(c);
         t->kind = TOK_NUMBER;
-    } else if (c == '"') {
-        advance_char(p);
-        t->text = p->src + p->pos;
+    } else if (*c == '"') {
+        const char *q = c + 1;
+
         for (;;) {
-            char s = peek_char(p, 0);
-            if (s == '\0') {
+            if (*q == '\0') {
+                skip_to(p, q);
                 dbc_fail_at(p, t->line, t->column, "unterminated string");
                 t->kind = TOK_EOF;
                 t->len = 0;
                 return;
             }
-            if (s == '\\' && peek_char(p, 1) != '\0') {
-                advance_char(p);
-                advance_char(p);
+            if (*q == '\\' && q[1] != '\0') {
+                q += 2;
                 continue;
             }
-            if (s == '"')
+            if (*q == '"')
                 break;
-            advance_char(p);
+            q++;
         }
-        t->len = (size_t)(p->src + p->pos - t->text);
-        advance_char(p); /* closing quote */
+        t->text = c + 1;
+        t->len = (size_t)(q - (c + 1));
+        skip_to(p, q + 1); /* the closing quote too */
         t->kind = TOK_STRING;
         return;
-    } else if (strchr(":|@()[],;+-", c) != NULL) {
-        advance_char(p);
-        t->kind = TOK_PUNCT;
     } else {
-        advance_char(p);
-        t->kind = TOK_BAD;
+        t->kind = strchr(":|@()[],;+-", *c) != NULL ? TOK_PUNCT : TOK_BAD;
+        c++;
     }
-    t->len = (size_t)(p->src + p->pos - t->text);
+    skip_flat(p, c);
+    t->len = (size_t)(c - t->text);
 }
 
 tok_t dbc_take(parser_t *p)

@@ -24,17 +24,16 @@ static void count_warning(void *ctx, const dbc_error_t *w)
     (*(int *)ctx)++;
 }
 
-/* Lenient with warnings, then strict: strict fails iff the lenient parse failed or warned. */
-static void check_strict(const char *text)
+/*
+ * Strict: it fails iff the lenient parse (@lenient, with @warnings) failed or warned. (The lenient parse
+ * with a warning callback is the plain one: warnings do not change the model, so the caller's model checks
+ * run on it and the text is parsed twice per input, not three times.)
+ */
+static void check_strict(const char *text, int lenient, int warnings)
 {
-    int warnings = 0;
-    dbc_options_t opt = { .warn = count_warning, .warn_ctx = &warnings };
+    dbc_options_t opt = { .strict = true };
     dbc_t *dbc = NULL;
     dbc_error_t err;
-    int lenient = dbc_parse_string_opt(text, "fuzz.dbc", &opt, &dbc, &err);
-    dbc_free(dbc);
-    dbc = NULL;
-    opt.strict = true;
     int strict = dbc_parse_string_opt(text, "fuzz.dbc", &opt, &dbc, &err);
     dbc_free(dbc);
     if ((strict == 0) != (lenient == 0 && warnings == 0))
@@ -50,8 +49,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     text[size] = '\0';
     dbc_t *dbc = NULL;
     dbc_error_t err;
-    check_strict(text);
-    int rc = dbc_parse_string(text, "fuzz.dbc", &dbc, &err);
+    int warnings = 0;
+    dbc_options_t opt = { .warn = count_warning, .warn_ctx = &warnings };
+    int rc = dbc_parse_string_opt(text, "fuzz.dbc", &opt, &dbc, &err);
+    check_strict(text, rc, warnings);
     if (rc != 0) {
         char buf[600];
         if (dbc != NULL)

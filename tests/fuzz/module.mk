@@ -2,11 +2,17 @@
 # the configuration reader with the [fault] reader on the same text, the drive-cycle reader, and the fault
 # model's decisions. Seed corpora: tests/fuzz/corpus/<target>/.
 #
-#   make fuzz-long   every target FUZZ_LONG_SECONDS (default 600) with the seeds of tests/fuzz/corpus/<target>;
-#                    prints runs, executions per second and coverage per target; fails on a crash or a
-#                    sanitizer report; what the run found new is merged back into tests/fuzz/corpus/<target>
-#                    (minimised: only inputs that add coverage), to commit.
-FUZZ_LONG_SECONDS ?= 600
+#   make fuzz-long   every target for FUZZ_LONG_RUNS executions (default 10^7), at most FUZZ_LONG_SECONDS
+#                    (default 1800) each, with the seeds of tests/fuzz/corpus/<target>; prints runs,
+#                    executions per second and coverage per target (and into build/fuzz/long/summary.txt);
+#                    fails on a crash, a sanitizer report, or fewer runs than FUZZ_LONG_RUNS within the time;
+#                    what the run found new is merged back into tests/fuzz/corpus/<target> (minimised: only
+#                    inputs that add coverage), to commit. The bound is the run count: the slowest target,
+#                    the DBC parser on whole-file inputs (up to 8 KB, parsed twice per input under ASan +
+#                    UBSan), makes about 8000 executions a second here, so 10^7 take about 20 minutes; the
+#                    time is only the cap that says so when a machine is far slower.
+FUZZ_LONG_RUNS    ?= 10000000
+FUZZ_LONG_SECONDS ?= 1800
 FUZZ_INC          := -I. -Icommon -I$(GEN)
 FUZZ_MORE         := fuzz_config fuzz_cycle fuzz_faults
 FUZZ_ALL          := fuzz_dbc_parser fuzz_codec $(FUZZ_MORE)
@@ -31,13 +37,17 @@ $(FUZZ_DIR)/fuzz_faults: tests/fuzz/fuzz_faults.c common/fault_plan.c common/err
 # $(call fuzz_long,TARGET,EXTRA_SEED_DIRS): a bounded run into a scratch corpus, its numbers, then the merge.
 define fuzz_long
 	@rm -rf $(FUZZ_DIR)/long/$(1) && mkdir -p $(FUZZ_DIR)/long/$(1) tests/fuzz/corpus/$(1)
-	@if $(FUZZ_DIR)/$(1) -max_total_time=$(FUZZ_LONG_SECONDS) -print_final_stats=1 -max_len=8192 \
+	@t0=$$(date +%s); if $(FUZZ_DIR)/$(1) -runs=$(FUZZ_LONG_RUNS) -max_total_time=$(FUZZ_LONG_SECONDS) \
+	      -print_final_stats=1 -max_len=8192 \
 	      -artifact_prefix=$(FUZZ_DIR)/$(1)- $(FUZZ_DIR)/long/$(1) tests/fuzz/corpus/$(1) $(2) \
 	      >$(FUZZ_DIR)/$(1).long.log 2>&1; then \
 	  runs=$$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_DIR)/$(1).long.log); \
 	  rate=$$(sed -n 's/^stat::average_exec_per_sec: *//p' $(FUZZ_DIR)/$(1).long.log); \
 	  cov=$$(grep -o 'cov: [0-9]* ft: [0-9]*' $(FUZZ_DIR)/$(1).long.log | tail -1); \
-	  echo "$(1): $$runs runs in $(FUZZ_LONG_SECONDS) s ($$rate/s), $$cov, no crash, no sanitizer report"; \
+	  line="$(1): $$runs runs in $$(($$(date +%s) - t0)) s ($$rate/s), $$cov, no crash, no sanitizer report"; \
+	  echo "$$line" | tee -a $(FUZZ_DIR)/long/summary.txt; \
+	  [ "$$runs" -ge $(FUZZ_LONG_RUNS) ] || { echo "$(1): FAILED: $$runs runs < $(FUZZ_LONG_RUNS) in" \
+	    "$(FUZZ_LONG_SECONDS) s"; exit 1; }; \
 	else \
 	  tail -40 $(FUZZ_DIR)/$(1).long.log; echo "$(1): FAILED (log: $(FUZZ_DIR)/$(1).long.log)"; exit 1; \
 	fi
@@ -48,6 +58,7 @@ endef
 
 .PHONY: fuzz-long fuzz-more-short
 fuzz-long: $(addprefix $(FUZZ_DIR)/,$(FUZZ_ALL))
+	@mkdir -p $(FUZZ_DIR)/long && : >$(FUZZ_DIR)/long/summary.txt
 	$(call fuzz_long,fuzz_dbc_parser,tests/dbc dbc)
 	$(call fuzz_long,fuzz_codec,)
 	$(call fuzz_long,fuzz_config,tools/scenarios)
