@@ -100,48 +100,84 @@ static fault_case_t *add(fault_case_t *cases, int *n, int max, case_class_t cls,
     return c;
 }
 
-/* One input of a node lost (or made invalid) from 1 s into a 60 km/h medium stop on dry road. */
-static int lost(fault_case_t *cases, int *n, int max, const char *name, const char *what,
-                const char *fault_keys, react_t react, bool in_short)
+/* A fault 1 s into a 60 km/h medium stop on dry road: a row of the tables below. */
+typedef struct {
+    const char *name, *what, *keys; /* case name, its text in the report, its [fault] keys */
+    double for_s;                   /* 0: to the end of the stop (an input lost) */
+    react_t react;
+    bool in_short;
+} stop_fault_t;
+
+/* One input of a node lost (or made invalid) from then on: detection within the bar. */
+static const stop_fault_t lost_inputs[] = {
+    { "lost-rider", "PLANT_RiderInput (0x100) dropped", "what = drop\nids = 0x100\n", 0, REACT_MODE_FAULT,
+      true },
+    { "crc-rider", "PLANT_RiderInput (0x100) with a wrong CRC, every frame", "what = crc\nids = 0x100\n", 0,
+      REACT_MODE_FAULT, false },
+    { "stale-rider", "PLANT_RiderInput (0x100) repeated (stale counter), every frame",
+      "what = repeat\nids = 0x100\n", 0, REACT_MODE_FAULT, false },
+    { "lost-wheel", "PLANT_WheelSpeed (0x110) dropped at the EBC", "what = drop\nids = 0x110\nto = EBC\n", 0,
+      REACT_REGEN_ZERO, false },
+    { "lost-gen-status", "GEN_Status (0x0A0) dropped at the EBC", "what = drop\nids = 0x0A0\nto = EBC\n", 0,
+      REACT_REGEN_ZERO, true },
+    { "lost-bms-limits", "BMS_Limits (0x0B0) dropped at the EBC", "what = drop\nids = 0x0B0\nto = EBC\n", 0,
+      REACT_REGEN_ZERO, false },
+    { "lost-brake-cmd", "EBC_BrakeCmd (0x080) dropped at the generator",
+      "what = drop\nids = 0x080\nto = GEN\n", 0, REACT_GEN_FAULT, true },
+    { "lost-gen-sense", "PLANT_GenSense (0x120) dropped at the generator",
+      "what = drop\nids = 0x120\nto = GEN\n", 0, REACT_GEN_FAULT, false },
+    { "silent-gen", "the generator silent (crashed, as the bus sees it)", "what = silence\nnode = GEN\n", 0,
+      REACT_REGEN_ZERO, false },
+    { "silent-bms", "the BMS silent (crashed, as the bus sees it)", "what = silence\nnode = BMS\n", 0,
+      REACT_REGEN_ZERO, false },
+};
+
+/* A short fault: tolerated or reacted to, the stop must not get longer than 5 %. */
+static const stop_fault_t single_faults[] = {
+    { "one-corrupt-rider", "one PLANT_RiderInput frame with one byte corrupted",
+      "what = corrupt\nids = 0x100\n", 0.005, REACT_NONE, true },
+    { "one-crc-brake-cmd", "one EBC_BrakeCmd frame with a wrong CRC at the generator",
+      "what = crc\nids = 0x080\nto = GEN\n", 0.005, REACT_NONE, false },
+    { "one-stale-gen-status", "one GEN_Status repeated (stale) at the EBC",
+      "what = repeat\nids = 0x0A0\nto = EBC\n", 0.005, REACT_NONE, false },
+    { "reorder-wheel", "one pair of PLANT_WheelSpeed frames swapped", "what = reorder\nids = 0x110\n", 0.015,
+      REACT_NONE, false },
+    { "reorder-wheel-50ms", "PLANT_WheelSpeed frames swapped in pairs for 50 ms",
+      "what = reorder\nids = 0x110\n", 0.05, REACT_NONE, false },
+    { "delay-bms-limits", "BMS_Limits delayed by 20 ms for 100 ms",
+      "what = delay\nids = 0x0B0\ndelay_ms = 20\n", 0.1, REACT_NONE, false },
+    { "drop2-rider", "two PLANT_RiderInput frames in a row dropped", "what = drop\nids = 0x100\n", 0.015,
+      REACT_NONE, false },
+    { "drop-gen-status-100ms", "GEN_Status dropped at the EBC for 100 ms",
+      "what = drop\nids = 0x0A0\nto = EBC\n", 0.1, REACT_REGEN_ZERO, false },
+    { "lost-rider-100ms", "PLANT_RiderInput dropped for 100 ms", "what = drop\nids = 0x100\n", 0.1,
+      REACT_MODE_FAULT, true },
+    { "silent-gen-200ms", "the generator silent for 200 ms", "what = silence\nnode = GEN\n", 0.2,
+      REACT_REGEN_ZERO, false },
+};
+
+static int stop_fault(fault_case_t *cases, int *n, int max, case_class_t cls, const stop_fault_t *f)
 {
-    fault_case_t *c = add(cases, n, max, CLS_LOST, name);
+    fault_case_t *c = add(cases, n, max, cls, f->name);
     double at = BRAKE_ONSET_s + 1.0;
 
     if (c == NULL)
         return -ENOSPC;
-    snprintf(c->fault, sizeof(c->fault), "%s, from brake onset + 1 s to the end", what);
+    snprintf(c->fault, sizeof(c->fault), "%s%s", f->what,
+             f->for_s > 0.0 ? "" : ", from brake onset + 1 s to the end");
     snprintf(c->scenario, sizeof(c->scenario), "stop 60 km/h, 3 m/s^2, dry");
     stop_ini(c->ref_ini, sizeof(c->ref_ini), "dry", 60, 3.0, false);
     snprintf(c->ini, sizeof(c->ini), "%s", c->ref_ini);
-    cat(c->ini, sizeof(c->ini), "[fault]\n%sat_s = %g\n", fault_keys, at);
+    cat(c->ini, sizeof(c->ini), "[fault]\n%sat_s = %g\n", f->keys, at);
+    if (f->for_s > 0.0)
+        cat(c->ini, sizeof(c->ini), "for_s = %g\n", f->for_s);
     c->q.fault_start_s = at;
-    c->q.react = react;
-    c->bar_detect_ms = DETECT_BAR_ms;
+    c->q.react = f->react;
+    if (cls == CLS_LOST)
+        c->bar_detect_ms = DETECT_BAR_ms;
     c->bar_dstop_pct = DSTOP_BAR_pct;
     c->bar_regen_locks = 0;
-    c->in_short = in_short;
-    return 0;
-}
-
-/* A short fault during the same stop: tolerated or reacted to, the stop must not get longer than 5 %. */
-static int single(fault_case_t *cases, int *n, int max, const char *name, const char *what,
-                  const char *fault_keys, double for_s, react_t react, bool in_short)
-{
-    fault_case_t *c = add(cases, n, max, CLS_SINGLE, name);
-    double at = BRAKE_ONSET_s + 1.0;
-
-    if (c == NULL)
-        return -ENOSPC;
-    snprintf(c->fault, sizeof(c->fault), "%s", what);
-    snprintf(c->scenario, sizeof(c->scenario), "stop 60 km/h, 3 m/s^2, dry");
-    stop_ini(c->ref_ini, sizeof(c->ref_ini), "dry", 60, 3.0, false);
-    snprintf(c->ini, sizeof(c->ini), "%s", c->ref_ini);
-    cat(c->ini, sizeof(c->ini), "[fault]\n%sat_s = %g\nfor_s = %g\n", fault_keys, at, for_s);
-    c->q.fault_start_s = at;
-    c->q.react = react;
-    c->bar_dstop_pct = DSTOP_BAR_pct;
-    c->bar_regen_locks = 0;
-    c->in_short = in_short;
+    c->in_short = f->in_short;
     return 0;
 }
 
@@ -246,49 +282,10 @@ int campaign_build(fault_case_t *cases, int max)
     int n = 0;
     int rc = 0;
 
-    rc |= lost(cases, &n, max, "lost-rider", "PLANT_RiderInput (0x100) dropped", "what = drop\nids = 0x100\n",
-               REACT_MODE_FAULT, true);
-    rc |= lost(cases, &n, max, "crc-rider", "PLANT_RiderInput (0x100) with a wrong CRC, every frame",
-               "what = crc\nids = 0x100\n", REACT_MODE_FAULT, false);
-    rc |=
-        lost(cases, &n, max, "stale-rider", "PLANT_RiderInput (0x100) repeated (stale counter), every frame",
-             "what = repeat\nids = 0x100\n", REACT_MODE_FAULT, false);
-    rc |= lost(cases, &n, max, "lost-wheel", "PLANT_WheelSpeed (0x110) dropped at the EBC",
-               "what = drop\nids = 0x110\nto = EBC\n", REACT_REGEN_ZERO, false);
-    rc |= lost(cases, &n, max, "lost-gen-status", "GEN_Status (0x0A0) dropped at the EBC",
-               "what = drop\nids = 0x0A0\nto = EBC\n", REACT_REGEN_ZERO, true);
-    rc |= lost(cases, &n, max, "lost-bms-limits", "BMS_Limits (0x0B0) dropped at the EBC",
-               "what = drop\nids = 0x0B0\nto = EBC\n", REACT_REGEN_ZERO, false);
-    rc |= lost(cases, &n, max, "lost-brake-cmd", "EBC_BrakeCmd (0x080) dropped at the generator",
-               "what = drop\nids = 0x080\nto = GEN\n", REACT_GEN_FAULT, true);
-    rc |= lost(cases, &n, max, "lost-gen-sense", "PLANT_GenSense (0x120) dropped at the generator",
-               "what = drop\nids = 0x120\nto = GEN\n", REACT_GEN_FAULT, false);
-    rc |= lost(cases, &n, max, "silent-gen", "the generator silent (crashed, as the bus sees it)",
-               "what = silence\nnode = GEN\n", REACT_REGEN_ZERO, false);
-    rc |= lost(cases, &n, max, "silent-bms", "the BMS silent (crashed, as the bus sees it)",
-               "what = silence\nnode = BMS\n", REACT_REGEN_ZERO, false);
-
-    rc |= single(cases, &n, max, "one-corrupt-rider", "one PLANT_RiderInput frame with one byte corrupted",
-                 "what = corrupt\nids = 0x100\n", 0.005, REACT_NONE, true);
-    rc |= single(cases, &n, max, "one-crc-brake-cmd",
-                 "one EBC_BrakeCmd frame with a wrong CRC at the generator",
-                 "what = crc\nids = 0x080\nto = GEN\n", 0.005, REACT_NONE, false);
-    rc |= single(cases, &n, max, "one-stale-gen-status", "one GEN_Status repeated (stale) at the EBC",
-                 "what = repeat\nids = 0x0A0\nto = EBC\n", 0.005, REACT_NONE, false);
-    rc |= single(cases, &n, max, "reorder-wheel", "one pair of PLANT_WheelSpeed frames swapped",
-                 "what = reorder\nids = 0x110\n", 0.015, REACT_NONE, false);
-    rc |= single(cases, &n, max, "reorder-wheel-50ms", "PLANT_WheelSpeed frames swapped in pairs for 50 ms",
-                 "what = reorder\nids = 0x110\n", 0.05, REACT_NONE, false);
-    rc |= single(cases, &n, max, "delay-bms-limits", "BMS_Limits delayed by 20 ms for 100 ms",
-                 "what = delay\nids = 0x0B0\ndelay_ms = 20\n", 0.1, REACT_NONE, false);
-    rc |= single(cases, &n, max, "drop2-rider", "two PLANT_RiderInput frames in a row dropped",
-                 "what = drop\nids = 0x100\n", 0.015, REACT_NONE, false);
-    rc |= single(cases, &n, max, "drop-gen-status-100ms", "GEN_Status dropped at the EBC for 100 ms",
-                 "what = drop\nids = 0x0A0\nto = EBC\n", 0.1, REACT_REGEN_ZERO, false);
-    rc |= single(cases, &n, max, "lost-rider-100ms", "PLANT_RiderInput dropped for 100 ms",
-                 "what = drop\nids = 0x100\n", 0.1, REACT_MODE_FAULT, true);
-    rc |= single(cases, &n, max, "silent-gen-200ms", "the generator silent for 200 ms",
-                 "what = silence\nnode = GEN\n", 0.2, REACT_REGEN_ZERO, false);
+    for (size_t i = 0; i < sizeof(lost_inputs) / sizeof(lost_inputs[0]); i++)
+        rc |= stop_fault(cases, &n, max, CLS_LOST, &lost_inputs[i]);
+    for (size_t i = 0; i < sizeof(single_faults) / sizeof(single_faults[0]); i++)
+        rc |= stop_fault(cases, &n, max, CLS_SINGLE, &single_faults[i]);
 
     rc |= road(cases, &n, max);
 

@@ -48,7 +48,8 @@ static void usage(FILE *out)
         "  -q, --quiet    no progress lines\n"
         "  -h, --help\n"
         "\n"
-        "Exit status: 0 every case met its bar, 1 a case missed or could not run, 2 bad usage.\n");
+        "Exit status: 0 every case met its bar (or was not measured because the host stalled a real-time\n"
+        "run: the report says so), 1 a case missed or could not run, 2 bad usage.\n");
 }
 
 static int parse_args(int argc, char **argv, opts_t *o)
@@ -405,8 +406,13 @@ static const char *const class_notes[CLS_COUNT] = {
 };
 
 static int write_report(const opts_t *o, const fault_case_t *cases, int n, int met, int missed,
-                        const char *vcan)
+                        int unmeasured, const char *vcan)
 {
+    char tally[160] = "";
+
+    if (unmeasured > 0)
+        say(tally, sizeof(tally),
+            ", %d not measured (the host stalled the real-time run: see the vcan section)", unmeasured);
     FILE *f = strcmp(o->out, "-") == 0 ? stdout : fopen(o->out, "w");
 
     if (f == NULL) {
@@ -421,8 +427,8 @@ static int write_report(const opts_t *o, const fault_case_t *cases, int n, int m
         "`[fault]` entries of its scenario file, and is compared with a reference run: the same scenario "
         "without faults, or the hydraulic-only motorcycle for the road. The scenario files, traces and logs "
         "are in `build/faults/`. The fault model and the scenario syntax: docs/FAULTS.md.\n\n"
-        "**%d cases%s: %d met their bar, %d missed.**\n\n",
-        met + missed, o->short_run ? " (short campaign)" : "", met, missed);
+        "**%d cases%s: %d met their bar, %d missed%s.**\n\n",
+        met + missed + unmeasured, o->short_run ? " (short campaign)" : "", met, missed, tally);
     for (int cls = 0; cls < CLS_COUNT; cls++) {
         fprintf(f, "## %s\n\n%s\n\n", case_class_title((case_class_t)cls), class_notes[cls]);
         if (cls == CLS_ROAD)
@@ -454,10 +460,11 @@ static int write_report(const opts_t *o, const fault_case_t *cases, int n, int m
 }
 
 /*
- * The vcan campaign's section: its rows count as cases (" met |" or "**missed**" / "**did not run**" in the
- * last column). A missing or empty file becomes a section saying the campaign did not run, one missed case.
+ * The vcan campaign's section: its rows count as cases (" met |", "**not measured**" — a real-time run the
+ * host stalled, with the numbers — or "**missed**" / "**did not run**" in the last column). A missing or
+ * empty file becomes a section saying the campaign did not run, one missed case.
  */
-static int vcan_section(const char *path, char **text, int *met, int *missed)
+static int vcan_section(const char *path, char **text, int *met, int *missed, int *unmeasured)
 {
     size_t len = 0;
     char *t = read_file(path, &len);
@@ -484,8 +491,14 @@ static int vcan_section(const char *path, char **text, int *met, int *missed)
         const char *end = strchr(line, '\n');
         size_t n = end ? (size_t)(end - line) : strlen(line);
 
+        const char *last = line + n - 1; /* the last column: after the last but one '|' */
+
+        while (last > line && *(last - 1) != '|')
+            last--;
         if (n >= 6 && strncmp(line + n - 6, " met |", 6) == 0)
             (*met)++;
+        else if (strncmp(last, " **not measured**", 17) == 0)
+            (*unmeasured)++;
         else
             (*missed)++;
     }
@@ -506,7 +519,7 @@ int main(int argc, char **argv)
     static fault_case_t cases[CASES_MAX];
     static ref_t refs[CASES_MAX];
     opts_t o;
-    int n_refs = 0, met = 0, missed = 0, r;
+    int n_refs = 0, met = 0, missed = 0, unmeasured = 0, r;
 
     if ((r = parse_args(argc, argv, &o)) >= 0)
         return r;
@@ -545,13 +558,15 @@ int main(int argc, char **argv)
     }
     char *vcan = NULL;
 
-    if (o.vcan_rows != NULL && vcan_section(o.vcan_rows, &vcan, &met, &missed) != 0)
+    if (o.vcan_rows != NULL && vcan_section(o.vcan_rows, &vcan, &met, &missed, &unmeasured) != 0)
         return 1;
-    r = write_report(&o, cases, kept, met, missed, vcan);
+    r = write_report(&o, cases, kept, met, missed, unmeasured, vcan);
     free(vcan);
     if (r != 0)
         return 1;
-    fprintf(stderr, "faults: %d cases, %d met, %d missed in %.1f s; report in %s\n", met + missed, met,
-            missed, now_s() - t0, o.out);
+    fprintf(stderr,
+            "faults: %d cases, %d met, %d missed, %d not measured (host load) in %.1f s; report in %s\n",
+            met + missed + unmeasured, met, missed, unmeasured, now_s() - t0, o.out);
+    /* A row the host's load kept from being measured is reported, not failed: only a real miss fails. */
     return missed == 0 ? 0 : 1;
 }

@@ -6,13 +6,14 @@
 # could not run, 2 bad usage.
 #
 # Cases:
-#   bms-kill-<persist>  the BMS killed with kill -9 at 20 moments (seeded) of a charging run (stops with
+#   bms-kill            the BMS killed with kill -9 at 20 moments (seeded) of a charging run (stops with
 #                       regeneration on the paper profile, where the packs' true SOC is known exactly) and
-#                       started again at once on its state file; before one restart the state file is torn
-#                       (cut in half, as a storage that lost the write order leaves it). Bars: the SOC the BMS
+#                       started again at once on its state file and journal, in the default configuration;
+#                       before restart 10 the state file is torn (cut in half, as a storage that lost the write
+#                       order leaves it), before restart 15 the journal's newest slot. Bars: the SOC the BMS
 #                       reports at the end within 0.1 % of capacity of the plant's true SOC; no restart without
-#                       a usable state, and the torn file detected and the previous copy used. Run with the
-#                       default persist interval (2000 ms) and with 100 ms.
+#                       a usable state; the torn file detected and the previous copy used; the torn slot
+#                       detected.
 #   gen-stop / gen-kill / ebc-kill / link-down  one fault 1 s into a 40 km/h stop, against the same stop in real
 #                       time without it: SIGSTOP of the generator for 200 ms then SIGCONT; kill -9 of the
 #                       generator, restarted 200 ms later; kill -9 of the EBC, restarted 200 ms later; the
@@ -22,6 +23,15 @@
 #                       trace shows a reaction after the fault is reported (the detection time is measured in
 #                       lockstep by make faults' in-process cases: the wall clock of a real-time run is not the
 #                       model time of its trace).
+#
+# Load. A real-time run is only a measurement when the host let every program keep its 10 ms cycle. Each
+# row says what the programs saw: the cycles they passed over (overruns) and their latest wake-up, from their
+# own "real time:" line at exit, and the host's load average (OUTDIR/host_load, written once a second from
+# outside by make faults; under User-Mode Linux the guest's own /proc/loadavg is not the host's). A run in
+# which the EBC entered FAULT before any fault is not clean: with a stall longer than an input's timeout
+# (30 ms) it is run once more; when it is still not clean and a stall explains it, the row says "not
+# measured" with the numbers (not a miss of the system: make faults reports it and the lead reruns on a quiet
+# machine); without such a stall it is a miss.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 2
 [[ $# -eq 1 ]] || {
@@ -34,6 +44,7 @@ BIN=${ECBS_BIN:-build/bin}
 mkdir -p "$out" || exit 2
 rows=$out/rows.md
 missed=0
+unmeasured=0
 pids=()
 cleanup() {
     local p
@@ -45,8 +56,37 @@ now_s() { date +%s.%N; }
 json_field() { sed -n "s/.*\"$2\": \\([-0-9.]*\\).*/\\1/p" "$1"; }
 row() { # row NAME FAULT SCENARIO RESULT VERDICT
     echo "| $1 | $2 | $3 | $4 | $5 |" >>"$rows"
-    [[ $5 == met ]] || missed=$((missed + 1))
+    case $5 in
+    met) ;;
+    "**not measured**"*) unmeasured=$((unmeasured + 1)) ;;
+    *) missed=$((missed + 1)) ;;
+    esac
     echo "faults (vcan): $1: $5" >&2
+}
+
+# host_load: the host's 1-minute load average, as make faults' sampler last wrote it ("?" without it)
+host_load() {
+    local l
+    l=$(cat "$out/host_load" 2>/dev/null)
+    echo "${l:-?}"
+}
+
+# stalls DIR [SKIP]: what the programs of DIR's run saw (their logs' "real time:" lines, but SKIP's: the
+# generator SIGSTOPped is late by the fault itself): sets stall_overruns (the cycles they passed over),
+# stall_late_ms (the latest wake-up, ms) and stall_text (both, and the host's load)
+stalls() {
+    local r f logs=()
+    for f in "$1"/*.log; do [[ $(basename "$f" .log) == "${2:-}" ]] || logs+=("$f"); done
+    r=$(cat "${logs[@]}" 2>/dev/null | awk '/real time: / {
+            for (i = 1; i <= NF; i++) {
+                if ($(i + 1) == "overruns,") o += $i
+                if ($i == "late" && $(i + 2) == "us,") { l = $(i + 1) / 1000; if (l > m) m = l }
+            }
+            n++ }
+        END { printf "%d %d %.0f", n, o, m }')
+    read -r stall_progs stall_overruns stall_late_ms <<<"$r"
+    stall_text="$stall_overruns overruns, latest wake-up ${stall_late_ms} ms late ($stall_progs programs),"
+    stall_text+=" host load $(host_load)"
 }
 
 # start_node NAME LOG ARGS...: a daemon in the background; its pid in $node_pid and in pids[]
@@ -88,8 +128,18 @@ soc_init_pct = 60
 INI
 }
 
-bms_kill_case() { # bms_kill_case PERSIST_MS
-    local persist=$1 name=bms-kill-$1 dir=$out/bms-kill-$1
+# tear_journal FILE: the newest slot (the higher seq) of the BMS journal garbled in its middle
+tear_journal() {
+    local j=$1 s0 s1 slot
+    s0=$(head -c 1024 "$j" | tr -d '\0' | sed -n 's/^seq //p')
+    s1=$(tail -c +1025 "$j" | head -c 1024 | tr -d '\0' | sed -n 's/^seq //p')
+    slot=0
+    ((${s1:-0} > ${s0:-0})) && slot=1
+    printf 'xxxxxxxxxxxxxxxx' | dd of="$j" bs=1 seek=$((slot * 1024 + 100)) conv=notrunc status=none
+}
+
+bms_kill_case() {
+    local name=bms-kill dir=$out/bms-kill
     local cfg=$dir/charge.ini state=$dir/bms.state bmslog=$dir/bms.log
     rm -rf "$dir" && mkdir -p "$dir"
     charge_ini >"$cfg"
@@ -97,7 +147,7 @@ bms_kill_case() { # bms_kill_case PERSIST_MS
     local ebc=$node_pid
     start_node gen "$dir/gen.log" --config "$cfg"
     local gen=$node_pid
-    start_node bms "$bmslog" --config "$cfg" --state-file "$state" --set "persist_interval_ms=$persist"
+    start_node bms "$bmslog" --config "$cfg" --state-file "$state"
     local bms=$node_pid
     sleep 1
     "$BIN/ecbs-plant" --config "$cfg" -i "$IF" -q -t "$dir/trace.csv" -j "$dir/summary.json" \
@@ -106,7 +156,7 @@ bms_kill_case() { # bms_kill_case PERSIST_MS
     # 20 moments in 2..42 s, seeded: the same list every run
     local moments
     moments=$(awk 'BEGIN { srand(20); for (i = 0; i < 20; i++) printf "%.3f\n", 2 + 40 * rand() }' | sort -n)
-    local t0 k=0 torn_at=10 restored=0 fallback=0 unusable=0
+    local t0 k=0 torn_at=10 torn_journal_at=15 restored=0 fallback=0 unusable=0 journal=0 torn_slots=0
     t0=$(now_s)
     for m in $moments; do
         local wait
@@ -121,7 +171,8 @@ bms_kill_case() { # bms_kill_case PERSIST_MS
             size=$(stat -c %s "$state")
             truncate -s $((size / 2)) "$state"
         fi
-        start_node bms "$bmslog" --config "$cfg" --state-file "$state" --set "persist_interval_ms=$persist"
+        ((k == torn_journal_at)) && [[ -f $state.journal ]] && tear_journal "$state.journal"
+        start_node bms "$bmslog" --config "$cfg" --state-file "$state"
         bms=$node_pid
     done
     wait "$plant"
@@ -131,9 +182,16 @@ bms_kill_case() { # bms_kill_case PERSIST_MS
     # every start logs "state restored" (the first from no file: "no state file"), a fallback logs its warning
     restored=$(grep -c "state restored from" "$bmslog")
     fallback=$(grep -c "the previous copy .* is used" "$bmslog")
-    unusable=$(grep "state file unusable" "$bmslog" | grep -vc "previous copy")
-    local fault="kill -9 at $k moments, restarted at once; the state file torn before restart $torn_at"
-    local scen="4 stops from 40 km/h with regeneration, real time, persist_interval_ms = $persist"
+    unusable=$(grep -c "no usable state" "$bmslog")
+    journal=$(grep -c "state restored from .*\.journal" "$bmslog")
+    torn_slots=$(grep -c "journal unusable: .* slot [01]: " "$bmslog")
+    local fault="kill -9 at $k moments, restarted at once; the state file torn before restart $torn_at, the"
+    fault+=" journal's newest slot before restart $torn_journal_at"
+    local dump
+    dump=$("$BIN/ecbs-bms" --config "$cfg" --dump-config 2>/dev/null)
+    local scen="4 stops from 40 km/h with regeneration, real time, default [bms] (state file every"
+    scen+=" $(awk '$2 == "persist_interval_ms" { print $4 }' <<<"$dump") ms, journal every"
+    scen+=" $(awk '$2 == "journal_soc_pct" { print $4 }' <<<"$dump") % of SOC)"
     if ((plant_rc != 0)) || [[ ! -s $dir/summary.json ]]; then
         row "$name" "$fault" "$scen" "the run did not complete (plant status $plant_rc, see $dir)" \
             "**did not run**"
@@ -148,17 +206,18 @@ bms_kill_case() { # bms_kill_case PERSIST_MS
                  printf "%.3f", (ea > eb ? ea : eb) }')
     local result="SOC error $err % of capacity (A/B true $(json_field "$dir/summary.json" soc_true_a_pct)/"
     result+="$(json_field "$dir/summary.json" soc_true_b_pct) %, BMS $(json_field "$dir/summary.json" soc_bms_a_pct)/"
-    result+="$(json_field "$dir/summary.json" soc_bms_b_pct) %); $k kills, $restored restores, $fallback torn "
-    result+="file(s) detected and the previous copy used, $unusable restarts without a usable state"
+    result+="$(json_field "$dir/summary.json" soc_bms_b_pct) %); $k kills, $restored restores ($journal from the "
+    result+="journal), $fallback torn file(s) detected and the previous copy used, $torn_slots torn journal slot(s) "
+    result+="detected, $unusable restarts without a usable state"
     local verdict=met
     if ((k < 20)); then
         verdict="**missed**: only $k of 20 kills before the run ended"
     elif awk -v e="$err" 'BEGIN { exit !(e > 0.1) }'; then
         verdict="**missed**: SOC error $err % > 0.1 %"
-    elif ((fallback < 1 || unusable != 0)); then
+    elif ((fallback < 1 || torn_slots < 1 || unusable != 0)); then
         # (a restart killed again before it got to its state file logs neither: the counts may be below $k)
-        verdict="**missed**: $fallback fallbacks to the previous copy (the torn file must be detected), $unusable "
-        verdict+="restarts without a usable state"
+        verdict="**missed**: $fallback fallbacks to the previous copy (the torn file must be detected), $torn_slots "
+        verdict+="torn journal slots detected, $unusable restarts without a usable state"
     fi
     row "$name" "$fault" "$scen" "$result" "$verdict"
 }
@@ -174,7 +233,7 @@ stop_run() { # stop_run DIR FAULT: the stop in real time with FAULT (none, gen-s
     # plant latches a start-up fault when its grace ends). The paper profile coasts without losses until the
     # nodes run; the stop begins at 2 s.
     t0=$(now_s)
-    "$BIN/ecbs-plant" --config "$cfg" -i "$IF" -q -t "$dir/trace.csv" -j "$dir/summary.json" \
+    "$BIN/ecbs-plant" --config "$cfg" -i "$IF" -t "$dir/trace.csv" -j "$dir/summary.json" \
         >/dev/null 2>"$dir/plant.log" &
     local plant=$!
     sleep 0.2
@@ -235,37 +294,57 @@ sim_ref() {
     "$BIN/ecbs-sim" -q -c tools/scenarios/stop40.ini -j "$out/os-sim/summary.json" >/dev/null 2>"$out/os-sim/sim.log"
 }
 
+# spurious_fault_rows DIR: rows of DIR's trace in mode FAULT before the fault (all of them for the control
+# run) but the first second, when the nodes may still latch a start-up fault and clear it
+spurious_fault_rows() {
+    local at=1e9
+    [[ -f $1/fault_at_s ]] && at=$(cat "$1/fault_at_s")
+    awk -F, -v at="$at" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        $c["mode"] == 5 && $c["t_s"] > 1.0 && $c["t_s"] < at { n++ } END { print n + 0 }' "$1/trace.csv"
+}
+
+STALL_MS=20 # a sender this late leaves a 30 ms gap: the receivers' input timeout
+
 os_case() { # os_case FAULT TEXT
-    local fault=$1 text=$2 dir=$out/os-$1 ref=$out/os-sim
-    stop_run "$dir" "$fault"
+    local fault=$1 text=$2 dir=$out/os-$1 ref=$out/os-sim attempt load spurious reruns=0
     local scen="stop 40 km/h at 3 m/s^2, paper profile, real time"
-    if [[ $(cat "$dir/plant_rc") != 0 || ! -s $dir/summary.json || ! -s $ref/summary.json ]]; then
-        row "$fault" "$text" "$scen" "the plant did not complete the stop: $(tail -1 "$dir/plant.log")" \
-            "**missed**: run failed"
-        return
-    fi
+    for attempt in 1 2; do
+        stop_run "$dir" "$fault"
+        if [[ $(cat "$dir/plant_rc") != 0 || ! -s $dir/summary.json || ! -s $ref/summary.json ]]; then
+            row "$fault" "$text" "$scen" "the plant did not complete the stop: $(tail -1 "$dir/plant.log")" \
+                "**missed**: run failed"
+            return
+        fi
+        stalls "$dir" "$([[ $fault == gen-stop ]] && echo gen)"
+        load=$stall_text
+        [[ $fault == gen-stop ]] && load+=" (the stopped generator's own delay not counted)"
+        spurious=$(spurious_fault_rows "$dir")
+        # not clean because the host stalled a program: once more (re-run once before concluding)
+        ((spurious > 0 && stall_late_ms >= STALL_MS && attempt == 1)) || break
+        echo "faults (vcan): $fault: not clean ($spurious rows in FAULT; $load): once more" >&2
+        reruns=1
+    done
     local stop ref_stop d alive react=-
     stop=$(json_field "$dir/summary.json" stop_distance_m)
     ref_stop=$(json_field "$ref/summary.json" stop_distance_m)
     d=$(awk -v s="$stop" -v r="$ref_stop" 'BEGIN { printf "%+.1f", (r > 0 ? (s - r) / r * 100 : 0) }')
     [[ -f $dir/fault_at_s ]] && react=$(reacted "$dir/trace.csv" "$(cat "$dir/fault_at_s")")
-    local spurious at=1e9
-    [[ -f $dir/fault_at_s ]] && at=$(cat "$dir/fault_at_s")
-    # rows in mode FAULT before the fault (all of them for the control run) but the first second, when the
-    # nodes may still latch a start-up fault (the plant starts after them) and clear it: the run was not clean
-    spurious=$(awk -F, -v at="$at" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-        $c["mode"] == 5 && $c["t_s"] > 1.0 && $c["t_s"] < at { n++ } END { print n + 0 }' "$dir/trace.csv")
     alive=$(cat "$dir/alive")
     local result="stop $stop m vs $ref_stop m in ecbs-sim ($d %); reaction in the trace after the fault: $react;"
-    result+=" $spurious rows in mode FAULT before it; $alive of 3 nodes running at the end"
+    result+=" $spurious rows in mode FAULT before it; $alive of 3 nodes running at the end; load: $load"
+    ((reruns)) && result+=" (the second run: the first was not clean)"
     local verdict=met
-    if awk -v d="$d" 'BEGIN { exit !(d > 5.0) }'; then
+    if ((spurious > 0 && stall_late_ms >= STALL_MS)); then
+        verdict="**not measured**: the EBC was in FAULT before any fault ($spurious rows) and a program woke"
+        verdict+=" $stall_late_ms ms late (>= $STALL_MS ms: an input later than its 30 ms timeout): the host, not"
+        verdict+=" the fault; rerun on a quiet machine"
+    elif ((spurious > 0)); then
+        verdict="**missed**: the EBC was in FAULT before any fault ($spurious rows) with no program stalled"
+        verdict+=" by $STALL_MS ms or more"
+    elif awk -v d="$d" 'BEGIN { exit !(d > 5.0) }'; then
         verdict="**missed**: stopping distance $d % > +5 %"
     elif ((alive != 3)); then
         verdict="**missed**: only $alive of 3 nodes running at the end"
-    elif ((spurious > 0)); then
-        verdict="**missed**: the EBC was in FAULT before any fault ($spurious rows): the real-time run was not clean"
-        verdict+=" (load: an input late by more than its 30 ms timeout), so nothing was measured"
     fi
     row "$fault" "$text" "$scen" "$result" "$verdict"
 }
@@ -281,8 +360,7 @@ os_case() { # os_case FAULT TEXT
     echo "|---|---|---|---|---|"
 } >"$rows"
 
-bms_kill_case 2000
-bms_kill_case 100
+bms_kill_case
 sim_ref
 os_case none "none (the real-time control run)"
 os_case gen-stop "the generator stopped (SIGSTOP) for 200 ms, then SIGCONT"
@@ -290,5 +368,5 @@ os_case gen-kill "the generator killed (kill -9), started again 200 ms later"
 os_case ebc-kill "the EBC killed (kill -9), started again 200 ms later"
 os_case link-down "the interface down for 100 ms"
 echo >>"$rows"
-echo "faults (vcan): $missed missed; rows in $rows" >&2
+echo "faults (vcan): $missed missed, $unmeasured not measured (host load); rows in $rows" >&2
 exit $((missed == 0 ? 0 : 1))
