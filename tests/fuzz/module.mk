@@ -7,12 +7,18 @@
 #                    executions per second and coverage per target (and into build/fuzz/long/summary.txt);
 #                    fails on a crash, a sanitizer report, or fewer runs than FUZZ_LONG_RUNS within the time;
 #                    what the run found new is merged back into tests/fuzz/corpus/<target> (minimised: only
-#                    inputs that add coverage), to commit. The bound is the run count: the slowest target,
-#                    the DBC parser on whole-file inputs (up to 8 KB, parsed twice per input under ASan +
-#                    UBSan), makes about 8000 executions a second here, so 10^7 take about 20 minutes; the
-#                    time is only the cap that says so when a machine is far slower.
+#                    inputs that add coverage), to commit. The bound is the run count; the time is only the
+#                    cap that says so when a machine is far slower. The slowest target is the DBC parser:
+#                    an execution costs in proportion to the input, and libFuzzer grows mutated inputs up
+#                    to -max_len. Its limit is 4096 bytes (FUZZ_DBC_MAX_LEN): the seed corpus, whole DBC
+#                    files among them, covers 654 edges cut at 4 KB against 655 at 8 KB (632 at 2 KB),
+#                    since every DBC statement is line-local and the corpus holds each kind in small
+#                    inputs; at 8 KB the target ran about 4000 executions a second on the shared machine,
+#                    too few for 10^7 in half an hour. The other targets keep 8192. The cheap targets run
+#                    first, so a cap reached by the last one does not hide their numbers.
 FUZZ_LONG_RUNS    ?= 10000000
 FUZZ_LONG_SECONDS ?= 1800
+FUZZ_DBC_MAX_LEN  ?= 4096
 FUZZ_INC          := -I. -Icommon -I$(GEN)
 FUZZ_MORE         := fuzz_config fuzz_cycle fuzz_faults
 FUZZ_ALL          := fuzz_dbc_parser fuzz_codec $(FUZZ_MORE)
@@ -34,11 +40,12 @@ $(FUZZ_DIR)/fuzz_faults: tests/fuzz/fuzz_faults.c common/fault_plan.c common/err
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_INC) -o $@ tests/fuzz/fuzz_faults.c common/fault_plan.c common/errmsg.c \
 	  $(GEN)/ecbs_msgs.c -lm
 
-# $(call fuzz_long,TARGET,EXTRA_SEED_DIRS): a bounded run into a scratch corpus, its numbers, then the merge.
+# $(call fuzz_long,TARGET,EXTRA_SEED_DIRS[,MAX_LEN]): a bounded run into a scratch corpus, its numbers, then
+# the merge.
 define fuzz_long
 	@rm -rf $(FUZZ_DIR)/long/$(1) && mkdir -p $(FUZZ_DIR)/long/$(1) tests/fuzz/corpus/$(1)
 	@t0=$$(date +%s); if $(FUZZ_DIR)/$(1) -runs=$(FUZZ_LONG_RUNS) -max_total_time=$(FUZZ_LONG_SECONDS) \
-	      -print_final_stats=1 -max_len=8192 \
+	      -print_final_stats=1 -max_len=$(or $(3),8192) \
 	      -artifact_prefix=$(FUZZ_DIR)/$(1)- $(FUZZ_DIR)/long/$(1) tests/fuzz/corpus/$(1) $(2) \
 	      >$(FUZZ_DIR)/$(1).long.log 2>&1; then \
 	  runs=$$(sed -n 's/^stat::number_of_executed_units: *//p' $(FUZZ_DIR)/$(1).long.log); \
@@ -51,7 +58,7 @@ define fuzz_long
 	else \
 	  tail -40 $(FUZZ_DIR)/$(1).long.log; echo "$(1): FAILED (log: $(FUZZ_DIR)/$(1).long.log)"; exit 1; \
 	fi
-	@$(FUZZ_DIR)/$(1) -merge=1 -max_len=8192 tests/fuzz/corpus/$(1) $(FUZZ_DIR)/long/$(1) \
+	@$(FUZZ_DIR)/$(1) -merge=1 -max_len=$(or $(3),8192) tests/fuzz/corpus/$(1) $(FUZZ_DIR)/long/$(1) \
 	  >$(FUZZ_DIR)/$(1).merge.log 2>&1 || { tail -20 $(FUZZ_DIR)/$(1).merge.log; exit 1; }
 	@echo "$(1): corpus tests/fuzz/corpus/$(1): $$(ls tests/fuzz/corpus/$(1) | wc -l) inputs"
 endef
@@ -59,11 +66,11 @@ endef
 .PHONY: fuzz-long fuzz-more-short
 fuzz-long: $(addprefix $(FUZZ_DIR)/,$(FUZZ_ALL))
 	@mkdir -p $(FUZZ_DIR)/long && : >$(FUZZ_DIR)/long/summary.txt
-	$(call fuzz_long,fuzz_dbc_parser,tests/dbc dbc)
 	$(call fuzz_long,fuzz_codec,)
-	$(call fuzz_long,fuzz_config,tools/scenarios)
 	$(call fuzz_long,fuzz_cycle,tools/cycles)
 	$(call fuzz_long,fuzz_faults,)
+	$(call fuzz_long,fuzz_config,tools/scenarios)
+	$(call fuzz_long,fuzz_dbc_parser,tests/dbc dbc,$(FUZZ_DBC_MAX_LEN))
 
 # make test: the new targets for FUZZ_SHORT_SECONDS each, as fuzz-short does for the first two.
 fuzz-more-short: $(addprefix $(FUZZ_DIR)/,$(FUZZ_MORE))
