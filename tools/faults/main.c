@@ -441,17 +441,16 @@ static int write_report(const opts_t *o, const fault_case_t *cases, int n, int m
     }
     if (vcan != NULL)
         fputs(vcan, f);
-    fputs(
-        "## Checked elsewhere\n\n"
-        "| row | where |\n|---|---|\n"
-        "| the same fault scenario in lockstep on vcan and in ecbs-sim, byte-identical traces | the "
-        "integration "
-        "test test_faults_lockstep (make test): stop20 with six [fault] entries |\n"
-        "| a torn state-file write detected and the previous copy used | test_bms_state (unit) and the vcan "
-        "campaign's bms-kill rows |\n"
-        "| 0 crashes, 0 sanitizer reports under fuzzing, 10^7 executions per target | make fuzz-long; the "
-        "numbers in docs/DBC2C.md, \"Fuzzing\" |\n",
-        f);
+    fputs("## Checked elsewhere\n\n"
+          "| row | where |\n|---|---|\n"
+          "| the same fault scenario in lockstep on vcan and in ecbs-sim, byte-identical traces | the "
+          "integration "
+          "test test_faults_lockstep (make test): stop20 with six [fault] entries |\n"
+          "| a torn state-file write or journal slot detected and the previous copy used | test_bms_state "
+          "(unit) and the vcan campaign's bms-kill row |\n"
+          "| 0 crashes, 0 sanitizer reports under fuzzing, 10^7 executions per target | make fuzz-long; the "
+          "numbers in docs/DBC2C.md, \"Fuzzing\" |\n",
+          f);
     if (f != stdout && fclose(f) != 0) {
         fprintf(stderr, "ecbs-faults: %s: %s\n", o->out, strerror(errno));
         return -1;
