@@ -3,7 +3,7 @@
 # model's decisions. Seed corpora: tests/fuzz/corpus/<target>/.
 #
 #   make fuzz-long   every target for FUZZ_LONG_RUNS executions (default 10^7), at most FUZZ_LONG_SECONDS
-#                    (default 1800) each, with the seeds of tests/fuzz/corpus/<target>; prints runs,
+#                    (default 3600: the DBC target at 5400/s on the shared machine at load 8 needs 31 min) each, with the seeds of tests/fuzz/corpus/<target>; prints runs,
 #                    executions per second and coverage per target (and into build/fuzz/long/summary.txt);
 #                    fails on a crash, a sanitizer report, or fewer runs than FUZZ_LONG_RUNS within the time;
 #                    what the run found new is merged back into tests/fuzz/corpus/<target> (minimised: only
@@ -17,7 +17,7 @@
 #                    too few for 10^7 in half an hour. The other targets keep 8192. The cheap targets run
 #                    first, so a cap reached by the last one does not hide their numbers.
 FUZZ_LONG_RUNS    ?= 10000000
-FUZZ_LONG_SECONDS ?= 1800
+FUZZ_LONG_SECONDS ?= 3600
 FUZZ_DBC_MAX_LEN  ?= 4096
 FUZZ_INC          := -I. -Icommon -I$(GEN)
 FUZZ_MORE         := fuzz_config fuzz_cycle fuzz_faults
@@ -61,16 +61,23 @@ define fuzz_long
 	@$(FUZZ_DIR)/$(1) -merge=1 -max_len=$(or $(3),8192) tests/fuzz/corpus/$(1) $(FUZZ_DIR)/long/$(1) \
 	  >$(FUZZ_DIR)/$(1).merge.log 2>&1 || { tail -20 $(FUZZ_DIR)/$(1).merge.log; exit 1; }
 	@echo "$(1): corpus tests/fuzz/corpus/$(1): $$(ls tests/fuzz/corpus/$(1) | wc -l) inputs"
+
 endef
 
 .PHONY: fuzz-long fuzz-more-short
+# FUZZ_LONG_TARGETS picks some of them (make fuzz-long FUZZ_LONG_TARGETS="fuzz_dbc_parser fuzz_config"),
+# in this order; the summary of a run collects the lines of the targets it ran.
+FUZZ_LONG_TARGETS ?= fuzz_codec fuzz_cycle fuzz_faults fuzz_config fuzz_dbc_parser
+FUZZ_SEEDS_fuzz_cycle      := tools/cycles
+FUZZ_SEEDS_fuzz_config     := tools/scenarios
+FUZZ_SEEDS_fuzz_dbc_parser := tests/dbc dbc
+FUZZ_MAXLEN_fuzz_dbc_parser = $(FUZZ_DBC_MAX_LEN)
+
 fuzz-long: $(addprefix $(FUZZ_DIR)/,$(FUZZ_ALL))
+	@[ -z "$(filter-out $(FUZZ_ALL),$(FUZZ_LONG_TARGETS))" ] || \
+	  { echo "fuzz-long: no such target: $(filter-out $(FUZZ_ALL),$(FUZZ_LONG_TARGETS))"; exit 2; }
 	@mkdir -p $(FUZZ_DIR)/long && : >$(FUZZ_DIR)/long/summary.txt
-	$(call fuzz_long,fuzz_codec,)
-	$(call fuzz_long,fuzz_cycle,tools/cycles)
-	$(call fuzz_long,fuzz_faults,)
-	$(call fuzz_long,fuzz_config,tools/scenarios)
-	$(call fuzz_long,fuzz_dbc_parser,tests/dbc dbc,$(FUZZ_DBC_MAX_LEN))
+	$(foreach t,$(FUZZ_LONG_TARGETS),$(call fuzz_long,$(t),$(FUZZ_SEEDS_$(t)),$(FUZZ_MAXLEN_$(t))))
 
 # make test: the new targets for FUZZ_SHORT_SECONDS each, as fuzz-short does for the first two.
 fuzz-more-short: $(addprefix $(FUZZ_DIR)/,$(FUZZ_MORE))
