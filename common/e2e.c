@@ -130,17 +130,25 @@ static void to_error(e2e_rx_t *rx)
     rx->held = false;
 }
 
-rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us)
+void e2e_note_stall(e2e_rx_t *rx, uint64_t from_us, uint64_t to_us)
 {
     ECBS_ASSERT(rx);
+    if (rx->has_ref) /* else nothing to wait for: timed out already, or never received */
+        rx_stall_note(&rx->stall, rx->last_accept_us, from_us, to_us);
+}
+
+rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us)
+{
+    uint64_t silence_us;
+
+    ECBS_ASSERT(rx);
+    silence_us = rx_stall_silence_us(&rx->stall, rx->last_accept_us, now_us);
     /* A tolerated failure holds the last value; no good frame after it in time is a loss. */
-    if (rx->held && rx->status == RX_OK && rx->cfg.hold_us != 0 && now_us > rx->last_accept_us &&
-        now_us - rx->last_accept_us > rx->cfg.hold_us) {
+    if (rx->held && rx->status == RX_OK && rx->cfg.hold_us != 0 && silence_us > rx->cfg.hold_us) {
         to_error(rx);
         rx->good_run = 0;
     }
-    if (rx->has_ref && rx->cfg.timeout_us != 0 && now_us > rx->last_accept_us &&
-        now_us - rx->last_accept_us > rx->cfg.timeout_us) {
+    if (rx->has_ref && rx->cfg.timeout_us != 0 && silence_us > rx->cfg.timeout_us) {
         rx->status = RX_TIMEOUT;
         rx->has_ref = false;
         rx->good_run = 0;
@@ -188,6 +196,7 @@ static void accept(e2e_rx_t *rx, uint8_t counter, uint64_t now_us)
     rx->has_ref = true;
     rx->has_last = true;
     rx->last_accept_us = now_us;
+    rx_stall_frame(&rx->stall);
 }
 
 /* A good in-sequence frame: counts towards recovery from RX_ERROR. */

@@ -47,6 +47,16 @@
  * WRONGSEQUENCE). Stale (repeated counter), CRC and length failures never
  * refresh the timeout, so a transmitter stuck repeating one frame times out.
  *
+ * Stalls of the receiver (docs/REALTIME.md, "Jitter without blindness"): a
+ * receiver that was itself not running could not watch its input, and on a
+ * shared host its senders were starved by the same cause. e2e_note_stall()
+ * tells the receiver the interval it was not running; the part of it after
+ * the last accepted frame is not counted as silence (common/rx_stall.h). The
+ * timeout and the hold limit run on observed silence: now - last accepted -
+ * stall time in between. With no stall noted nothing changes; a stall never
+ * lengthens the observed time a lost input needs to be detected (the timeout
+ * plus one step of the node), only the wall time, by the stall's own length.
+ *
  * Time is a parameter (now_us, monotonic microseconds); nothing here reads a
  * clock, allocates, or prints. No dependence on generated code: the node's
  * I/O layer fills e2e_cfg_t from the generated message table, e.g.
@@ -61,6 +71,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "rx_stall.h"
 #include "rx_status.h"
 
 #define E2E_COUNTER_MAX         14u /* counter runs 0..14, then 0 */
@@ -184,6 +195,7 @@ typedef struct {
     uint8_t good_run;        /* good frames in a row while RX_ERROR */
     uint32_t err_hist;       /* bit i: the frame checked i frames ago failed (window) */
     bool held;               /* the last checked frame failed and was tolerated */
+    rx_stall_t stall;        /* the receiver's own stalls since last_accept_us (e2e_note_stall()) */
 } e2e_rx_t;
 
 /*
@@ -203,11 +215,22 @@ e2e_result_t e2e_check(e2e_rx_t *rx, const uint8_t *data, size_t len, uint64_t n
 
 /*
  * e2e_poll() - detect the timeout: when nothing was accepted for more than
- * cfg.timeout_us (measured from the last accepted frame; before the first
+ * cfg.timeout_us of observed time (measured from the last accepted frame,
+ * less the receiver's own stalls since, e2e_note_stall(); before the first
  * one the status is RX_TIMEOUT anyway) enter RX_TIMEOUT and drop the counter
  * reference. Call once per tick. Return: the status after the check.
  */
 rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us);
+
+/*
+ * e2e_note_stall() - the receiver was not running from @from_us to @to_us
+ * (it woke that late). The part after the last accepted frame (and after a
+ * stall already noted) is added to the time e2e_poll() does not count as
+ * silence; it is dropped at the next accepted frame. Before the first frame
+ * or while timed out it changes nothing. Call it after the frames that came
+ * before @to_us were checked and before e2e_poll(@to_us or later).
+ */
+void e2e_note_stall(e2e_rx_t *rx, uint64_t from_us, uint64_t to_us);
 
 /* e2e_rx_status() - the current receive status. */
 rx_status_t e2e_rx_status(const e2e_rx_t *rx);

@@ -65,6 +65,7 @@ int msg_rx_frame(msg_rx_t *m, const struct can_frame *f, uint64_t now_us, void *
     }
     if (!info->e2e) {
         m->last_ok_us = now_us;
+        rx_stall_frame(&m->stall);
         m->seen = true;
         m->plain_status = RX_OK;
     }
@@ -76,11 +77,20 @@ rx_status_t msg_rx_poll(msg_rx_t *m, uint64_t now_us)
 {
     if (m->info->e2e)
         return e2e_poll(&m->e2e, now_us);
-    if (!m->seen || (m->timeout_us > 0 && now_us - m->last_ok_us > m->timeout_us)) {
+    if (!m->seen ||
+        (m->timeout_us > 0 && rx_stall_silence_us(&m->stall, m->last_ok_us, now_us) > m->timeout_us)) {
         m->plain_status = RX_TIMEOUT;
         m->seen = false;
     }
     return m->plain_status;
+}
+
+void msg_rx_note_stall(msg_rx_t *m, uint64_t from_us, uint64_t to_us)
+{
+    if (m->info->e2e)
+        e2e_note_stall(&m->e2e, from_us, to_us);
+    else if (m->seen)
+        rx_stall_note(&m->stall, m->last_ok_us, from_us, to_us);
 }
 
 rx_status_t msg_rx_status(const msg_rx_t *m)

@@ -24,6 +24,7 @@
 
 #include "e2e.h"
 #include "ecbs_msgs.h"
+#include "rx_stall.h"
 #include "rx_status.h"
 
 typedef struct {
@@ -33,6 +34,7 @@ typedef struct {
     uint64_t last_ok_us;      /* unprotected: last good frame */
     bool seen;                /* unprotected: a good frame arrived since the last timeout */
     rx_status_t plain_status; /* unprotected: the status */
+    rx_stall_t stall;         /* unprotected: the receiver's stalls since last_ok_us */
     uint32_t frames;          /* frames offered */
     uint32_t accepted;        /* frames whose signals were usable */
     uint32_t rejected;        /* frames refused (length, CRC, counter, unpack) */
@@ -63,6 +65,12 @@ int msg_rx_frame(msg_rx_t *m, const struct can_frame *f, uint64_t now_us, void *
 
 /* msg_rx_poll() - timeout check, once per tick; Return: the status. */
 rx_status_t msg_rx_poll(msg_rx_t *m, uint64_t now_us);
+
+/*
+ * msg_rx_note_stall() - the receiver was not running from @from_us to @to_us:
+ * not counted as silence of this input (e2e_note_stall(), common/rx_stall.h).
+ */
+void msg_rx_note_stall(msg_rx_t *m, uint64_t from_us, uint64_t to_us);
 
 /* msg_rx_status() - the present receive status. */
 rx_status_t msg_rx_status(const msg_rx_t *m);

@@ -66,6 +66,14 @@ rx_status_t node_rx_poll(node_rx_t *r, size_t index, uint64_t now_us)
     return msg_rx_poll(&r->rx[index], now_us);
 }
 
+void node_rx_note_stall(node_rx_t *r, uint64_t from_us, uint64_t to_us)
+{
+    ECBS_ASSERT(r != NULL);
+    for (size_t i = 0; i < r->n; i++)
+        if (!r->ids[i].if_active)
+            msg_rx_note_stall(&r->rx[i], from_us, to_us);
+}
+
 rx_status_t node_rx_status(const node_rx_t *r, size_t index)
 {
     ECBS_ASSERT(r != NULL && index < r->n && !r->ids[index].if_active);

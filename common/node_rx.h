@@ -66,6 +66,14 @@ int node_rx_frame(node_rx_t *r, const struct can_frame *f, uint64_t now_us, void
 /* node_rx_poll() - the receive status of entry @index at @now_us (timeouts applied). */
 rx_status_t node_rx_poll(node_rx_t *r, size_t index, uint64_t now_us);
 
+/*
+ * node_rx_note_stall() - the node was not running from @from_us to @to_us
+ * (its wake-up came that late): for every entry, that time is not silence of
+ * its input (common/rx_stall.h). The daemon shell calls it through the
+ * node's on_stall hook, after the wake-up's frames were read, before the step.
+ */
+void node_rx_note_stall(node_rx_t *r, uint64_t from_us, uint64_t to_us);
+
 /* node_rx_status() - the present receive status of entry @index. */
 rx_status_t node_rx_status(const node_rx_t *r, size_t index);
 
