@@ -672,12 +672,16 @@ static uint64_t clock_us(clockid_t id)
  */
 typedef struct {
     uint64_t mono_us, real_ns;
+    uint64_t
+        unstamped_us; /* a pair on the offset alone (rt_stamp_pair()): the time of a frame without a stamp */
 } clock_pair_t;
 
 static uint64_t rx_monotonic_us(const can_rx_t *rx, const clock_pair_t *c)
 {
     uint64_t age_us;
 
+    if (rx->rx_realtime_ns == 0 && c->unstamped_us != 0)
+        return c->unstamped_us;
     if (rx->rx_realtime_ns == 0 || c->real_ns <= rx->rx_realtime_ns)
         return c->mono_us;
     age_us = (c->real_ns - rx->rx_realtime_ns) / 1000u;
@@ -726,6 +730,8 @@ static int drain_sock(node_daemon_t *d, can_sock_t *s, const clock_pair_t *c)
                 continue;
             }
             node_daemon_frame(d, f, t_us);
+            if (t_us > d->rt_newest_rx_us)
+                d->rt_newest_rx_us = t_us;
         }
     } while (r == CAN_SOCK_RECV_MAX);
     return r < 0 ? r : -EAGAIN;
@@ -781,7 +787,7 @@ static void tick_cb(void *ctx, uint64_t expirations)
 #define RT_CLOCK_OFFSET_EVERY_us 1000000u
 static clock_pair_t rt_clock_pair(node_daemon_t *d)
 {
-    clock_pair_t c = { 0, 0 };
+    clock_pair_t c = { 0, 0, 0 };
 
     /*
      * A timer-stepped node woken by its periodic timer steps at the grid
@@ -836,19 +842,93 @@ static int rt_arm(node_daemon_t *d)
 }
 
 /*
- * What the timer or the doorbell woke the loop for: the clocks read once,
- * every queued frame in (recvmmsg batches, kernel receive times), one step,
- * the step's frames out in one sendmmsg. A wake-up that is not a step (the
- * timer of an event-stepped node moved meanwhile) reads nothing.
+ * A doorbell wake-up of an event-stepped node needs no clock read: the frame
+ * that rang was stamped by the kernel when it arrived, and the stamps turn
+ * into CLOCK_MONOTONIC through the offset alone (rx_monotonic_us() with a
+ * pair on the offset). So the node steps at the newest receive time of its
+ * drain, and the lever frame's answer leaves after one system call
+ * (recvmmsg) instead of two. The clock is read as before when the offset is
+ * due again, when the socket gives no stamps, or when the drain brought no
+ * frame (the bell's frame was read by the step before).
+ */
+static int rt_bell_only(const node_daemon_t *d)
+{
+    return d->rt_bell && !d->rt_timer && d->rt.event_stepped && d->rt_offset_valid &&
+           !d->sock.no_timestamps && d->rt_now_us - d->rt_offset_at_us < RT_CLOCK_OFFSET_EVERY_us;
+}
+
+/* The pair of a stamped drain: every frame's time is its stamp less the offset (rx_monotonic_us()). */
+static clock_pair_t rt_stamp_pair(const node_daemon_t *d)
+{
+    /* "now" beyond any stamp, so each frame's time is its stamp less the offset */
+    clock_pair_t c = { UINT64_MAX / 4000u, 0, d->rt_now_us };
+
+    c.real_ns = c.mono_us * 1000u + (uint64_t)d->rt_offset_ns;
+    return c;
+}
+
+/* The step after the drain: the node's frames out in one sendmmsg, then the bookkeeping. */
+static void rt_step(node_daemon_t *d, uint64_t now_us, uint64_t due_us)
+{
+    const node_desc_t *desc = d->desc;
+
+    d->rt_wake_req_us = 0;
+    if (rt_cycle_stall(&d->rt, due_us, now_us) != 0 && desc->on_stall != NULL)
+        desc->on_stall(desc->ctx, due_us, now_us);
+    d->tx.batching = 1;
+    d->ticks++;
+    if (desc->on_tick != NULL)
+        desc->on_tick(desc->ctx, now_us, &d->tx);
+    (void)node_tx_flush(&d->tx);
+    d->tx.batching = 0;
+    if (desc->master != NULL)
+        node_master_rt_stepped(d);
+    if (!d->rt.event_stepped)
+        d->rt_armed_us = rt_cycle_deadline_us(&d->rt); /* the kernel's periodic timer, on the same grid */
+    else if (rt_deadline_us(d) != d->rt_armed_us) {
+        d->rearms++;
+        int r = rt_arm(d);
+        if (r < 0)
+            log_warn("cannot move the cycle timer: %s", strerror(-r));
+    }
+    if (d->rt_discard_due) {
+        d->rt_discard_due = 0;
+        count_recv_end(d, can_sock_discard(&d->wake));
+        d->rt_syscalls++;
+    }
+}
+
+/*
+ * What the timer or the doorbell woke the loop for: the clocks read once (or
+ * not at all, rt_bell_only()), every queued frame in (recvmmsg batches,
+ * kernel receive times), one step, the step's frames out in one sendmmsg. A
+ * wake-up that is not a step (the timer of an event-stepped node moved
+ * meanwhile) reads nothing. A wake-up later than RT_STALL_MIN_us after the
+ * timer's deadline is a stall: counted, and given to the node (on_stall).
  */
 static void rt_serve(node_daemon_t *d)
 {
-    const node_desc_t *desc = d->desc;
+    uint64_t due_us = d->rt_armed_us;
     clock_pair_t c;
     rt_step_t step;
 
     if (!d->rt_timer && !d->rt_bell)
         return;
+    d->rt_newest_rx_us = 0;
+    if (rt_bell_only(d)) {
+        c = rt_stamp_pair(d);
+        count_recv_end(d, drain_sock(d, &d->sock, &c));
+        if (d->rt_newest_rx_us != 0) {
+            uint64_t now_us = d->rt_newest_rx_us > d->rt_now_us ? d->rt_newest_rx_us : d->rt_now_us;
+
+            d->rt_bell = 0;
+            d->rt_now_us = now_us;
+            d->rt_fresh = 1;
+            (void)rt_cycle_event(&d->rt, now_us); /* an event always steps */
+            rt_step(d, now_us, due_us);
+            return;
+        }
+    }
     c = rt_clock_pair(d);
     /* The timer fired, so its deadline has passed, whatever a coarse clock says (UML's lags by a few µs). */
     if (d->rt_timer && !d->rt_bell && c.mono_us < d->rt_armed_us) {
@@ -866,24 +946,8 @@ static void rt_serve(node_daemon_t *d)
     d->rt_timer = d->rt_bell = 0;
     if (step == RT_STEP_NONE)
         return;
-    d->rt_wake_req_us = 0;
     count_recv_end(d, drain_sock(d, &d->sock, &c));
-    d->tx.batching = 1;
-    d->ticks++;
-    if (desc->on_tick != NULL)
-        desc->on_tick(desc->ctx, c.mono_us, &d->tx);
-    (void)node_tx_flush(&d->tx);
-    d->tx.batching = 0;
-    if (desc->master != NULL)
-        node_master_rt_stepped(d);
-    if (!d->rt.event_stepped)
-        d->rt_armed_us = rt_cycle_deadline_us(&d->rt); /* the kernel's periodic timer, on the same grid */
-    else if (rt_deadline_us(d) != d->rt_armed_us) {
-        d->rearms++;
-        int r = rt_arm(d);
-        if (r < 0)
-            log_warn("cannot move the cycle timer: %s", strerror(-r));
-    }
+    rt_step(d, c.mono_us, due_us);
 }
 
 /*
@@ -905,8 +969,12 @@ static void wake_cb(void *ctx, int fd, uint32_t events)
     (void)fd;
     (void)events;
     if (++d->wake_rings % CAN_SOCK_BELL_DRAIN_EVERY == 0) {
-        count_recv_end(d, can_sock_discard(&d->wake));
-        d->rt_syscalls++;
+        if (d->lockstep) {
+            count_recv_end(d, can_sock_discard(&d->wake));
+            d->rt_syscalls++;
+        } else {
+            d->rt_discard_due = 1; /* real time: after the send, off the lever -> command path */
+        }
     }
     if (d->lockstep)
         count_recv_end(d, drain_sock(d, &d->sock, NULL));
@@ -1321,11 +1389,13 @@ int node_daemon_run(node_daemon_t *d)
             "real time: %" PRIu64 " wake-ups, %" PRIu64 " steps (%" PRIu64 " on events, %" PRIu64
             " extra, %" PRIu64 " fallback), %" PRIu64 " overruns, max late %" PRIu64 " us, %" PRIu64
             " receive batches, %" PRIu64 " send batches, %" PRIu64 " timer moves, %" PRIu64
-            " requested steps, %" PRIu64 " loop system calls",
+            " requested steps, %" PRIu64 " loop system calls, %" PRIu64 " stalls, longest stall %" PRIu64
+            " us",
             d->rt.wakeups, d->rt.steps, d->rt.event_steps, d->rt.extra_steps, d->rt.fallback_steps,
             d->rt.overruns, d->rt.max_late_us, d->rx_batches, d->tx.batches, d->rearms, d->rt_requested_steps,
             /* everything the loop calls on its way: the bus check once a second not counted */
-            d->rt_syscalls + d->loop.waits + d->loop.timer_ticks + d->rx_batches + d->tx.batches + d->rearms);
+            d->rt_syscalls + d->loop.waits + d->loop.timer_ticks + d->rx_batches + d->tx.batches + d->rearms,
+            d->rt.stalls, d->rt.max_stall_us);
     evloop_close(&d->loop);
     close_bus(d);
     return r < 0 || d->failed ? NODE_EXIT_FAILURE : NODE_EXIT_OK;

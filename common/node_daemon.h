@@ -167,6 +167,10 @@ typedef struct {
     void (*on_tick)(void *ctx, uint64_t now_us, node_tx_t *tx); /* step, then send outputs */
     int (*on_reload)(void *ctx);                                /* after a SIGHUP reload; may be NULL */
     void (*on_stop)(void *ctx, node_tx_t *tx);                  /* before exit; may be NULL */
+    /* real time: the node was not running from from_us to to_us (its wake-up came that late,
+     * common/rt_cycle.h RT_STALL_MIN_us): called after the wake-up's frames were read, before
+     * its step, so the node's input timeouts do not count that time (node_rx_note_stall()); may be NULL */
+    void (*on_stall)(void *ctx, uint64_t from_us, uint64_t to_us);
     void *ctx;
 
     /* optional cross-parameter rules, checked after the tables' own range
@@ -232,6 +236,8 @@ struct node_daemon {
     uint64_t rt_wake_req_us;     /* a step the node asked for (node_daemon_rt_wake_at()), 0 none */
     uint64_t rt_requested_steps; /* steps taken on such a request */
     uint64_t rt_syscalls;        /* clock reads and bell discards of the loop (the rest has counters) */
+    int rt_discard_due;          /* the doorbell's copies to empty, after the wake-up's send */
+    uint64_t rt_newest_rx_us;    /* the newest receive time of the last drain (0: no frame) */
     struct node_secoc
         *secoc; /* [bus] security = secoc: the profile on both paths (common/node_secoc.h), else NULL */
     struct node_faults

@@ -66,3 +66,17 @@ rt_step_t rt_cycle_event(rt_cycle_t *c, uint64_t now_us)
     c->next_us = now_us + c->period_us; /* follow the event source's phase */
     return RT_STEP_CYCLE;
 }
+
+uint64_t rt_cycle_stall(rt_cycle_t *c, uint64_t due_us, uint64_t now_us)
+{
+    uint64_t stall_us;
+
+    ECBS_ASSERT(c);
+    if (now_us <= due_us || now_us - due_us <= RT_STALL_MIN_us)
+        return 0;
+    stall_us = now_us - due_us;
+    c->stalls++;
+    if (stall_us > c->max_stall_us)
+        c->max_stall_us = stall_us;
+    return stall_us;
+}

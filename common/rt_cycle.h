@@ -54,7 +54,17 @@ typedef struct {
     uint64_t fallback_steps; /* RT_STEP_FALLBACK */
     uint64_t overruns;       /* cycles passed over without a step (the node woke too late) */
     uint64_t max_late_us;    /* the latest a timer wake-up came after its deadline */
+    uint64_t stalls;         /* stepped wake-ups more than RT_STALL_MIN_us after their deadline */
+    uint64_t max_stall_us;   /* the longest of them */
 } rt_cycle_t;
+
+/*
+ * A wake-up later than this after its deadline is a stall: the host did not
+ * run the node (the same 2 ms after which the bench calls a send late). A
+ * timer-stepped node that steps at the grid point its timer reached sees a
+ * stall only from one period late on; below that its step time is on time.
+ */
+#define RT_STALL_MIN_us 2000u
 
 /*
  * rt_cycle_init() - start at @now_us. Timer-stepped: the first deadline is the
@@ -74,5 +84,12 @@ rt_step_t rt_cycle_timer(rt_cycle_t *c, uint64_t now_us);
 /* rt_cycle_event() - an event frame woke the node at @now_us (event-stepped nodes; a
  * timer-stepped node treats it as a timer wake-up). */
 rt_step_t rt_cycle_event(rt_cycle_t *c, uint64_t now_us);
+
+/*
+ * rt_cycle_stall() - a stepping wake-up at @now_us whose timer was due at
+ * @due_us. Later than RT_STALL_MIN_us: a stall from @due_us to @now_us,
+ * counted in stalls and max_stall_us. Return: its length in µs, 0 for none.
+ */
+uint64_t rt_cycle_stall(rt_cycle_t *c, uint64_t due_us, uint64_t now_us);
 
 #endif /* ECBS_RT_CYCLE_H */

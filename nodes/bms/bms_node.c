@@ -191,6 +191,14 @@ static void on_frame(void *ctx, const struct can_frame *f, uint64_t t_us)
     (void)bms_io_rx(&n->io, f, t_us);
 }
 
+/* Real time: the node woke that late; its inputs' timeouts do not count the time (docs/REALTIME.md). */
+static void on_stall(void *ctx, uint64_t from_us, uint64_t to_us)
+{
+    bms_node_t *n = ctx;
+
+    node_rx_note_stall(&n->io.rx, from_us, to_us);
+}
+
 static void report(bms_node_t *n)
 {
     const bms_out_t *o = &n->out;
@@ -311,6 +319,7 @@ static node_desc_t desc = {
     .on_frame = on_frame,
     .on_tick = on_tick,
     .on_stop = on_stop,
+    .on_stall = on_stall,
     .on_reload = on_reload,
     .ctx = &node,
     .check_config = check_config,

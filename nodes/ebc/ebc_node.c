@@ -104,6 +104,14 @@ static void on_frame(void *ctx, const struct can_frame *f, uint64_t t_us)
     (void)ebc_io_rx(&n->io, f, monotonic(n, t_us));
 }
 
+/* Real time: the node woke that late; its inputs' timeouts do not count the time (docs/REALTIME.md). */
+static void on_stall(void *ctx, uint64_t from_us, uint64_t to_us)
+{
+    ebc_node_t *n = ctx;
+
+    node_rx_note_stall(&n->io.rx, from_us, to_us);
+}
+
 static void on_tick(void *ctx, uint64_t now_us, node_tx_t *tx)
 {
     ebc_node_t *n = ctx;
@@ -179,6 +187,7 @@ static node_desc_t desc = {
     .on_tick = on_tick,
     .on_reload = on_reload,
     .on_stop = on_stop,
+    .on_stall = on_stall,
     .ctx = &node,
     .check_config = check_config,
 };

@@ -95,6 +95,14 @@ static void on_frame(void *ctx, const struct can_frame *f, uint64_t t_us)
     (void)gen_io_rx(&n->io, f, t_us);
 }
 
+/* Real time: the node woke that late; its inputs' timeouts do not count the time (docs/REALTIME.md). */
+static void on_stall(void *ctx, uint64_t from_us, uint64_t to_us)
+{
+    gen_node_t *n = ctx;
+
+    node_rx_note_stall(&n->io.rx, from_us, to_us);
+}
+
 static void on_tick(void *ctx, uint64_t now_us, node_tx_t *tx)
 {
     gen_node_t *n = ctx;
@@ -178,6 +186,7 @@ const node_desc_t *gen_node_desc(void)
         .on_tick = on_tick,
         .on_reload = on_reload,
         .on_stop = on_stop,
+        .on_stall = on_stall,
         .ctx = &node,
         .check_config = check_config,
     };

@@ -87,10 +87,27 @@ static void test_event_fallback(void **state)
     assert_int_equal(c.overruns, 3);
 }
 
+/* Stalls: a stepping wake-up more than RT_STALL_MIN_us after its deadline, counted with the longest. */
+static void test_stall(void **state)
+{
+    rt_cycle_t c;
+    (void)state;
+
+    rt_cycle_init(&c, P, false, 0, 0);
+    assert_int_equal(rt_cycle_stall(&c, 5000u, 4000u), 0); /* early */
+    assert_int_equal(rt_cycle_stall(&c, 5000u, 5000u + RT_STALL_MIN_us), 0);
+    assert_int_equal(c.stalls, 0);
+    assert_int_equal(rt_cycle_stall(&c, 5000u, 35000u), 30000u);
+    assert_int_equal(rt_cycle_stall(&c, 45000u, 55000u), 10000u);
+    assert_int_equal(c.stalls, 2);
+    assert_int_equal(c.max_stall_us, 30000u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_timer_grid),
+        cmocka_unit_test(test_stall),
         cmocka_unit_test(test_event_cycle),
         cmocka_unit_test(test_event_fallback),
     };
