@@ -9,7 +9,10 @@
 #   - the EBC steps on PLANT_RiderInput: most of its steps are on events
 #     while the plant runs, and its timer moves with them;
 #   - the loop's system calls per step stay at its design's count (GEN and
-#     BMS 4 plus the clock offset once a second; the EBC 5): at most 6.
+#     BMS 4 plus the clock offset once a second): at most 6; the EBC 4 on a
+#     lever frame (no clock read: the frame's stamp is the step's time), 6 on
+#     its fallback timer, so at most 5 while more than half its steps are on
+#     the lever frame (checked below).
 # Counts, not times: the same under load (a late wake-up is still one step).
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -60,5 +63,7 @@ done
 ev=$(count ebc 'on events') st=$(count ebc steps) moves=$(count ebc 'timer moves')
 ((2 * ev > st)) || die "ebc: only $ev of $st steps on PLANT_RiderInput"
 ((moves >= ev)) || die "ebc: $moves timer moves for $ev event steps (the fallback follows each event)"
+calls=$(count ebc 'loop system calls')
+((calls <= 5 * st)) || die "ebc: $calls loop system calls for $st steps (more than 5 a step: a clock read on the lever path?)"
 echo "ok: ebc: $ev of $st steps on PLANT_RiderInput, the fallback timer moved $moves times"
 echo "PASS: real-time loop: one wake-up per step, one send batch per step, the EBC on the lever frame"

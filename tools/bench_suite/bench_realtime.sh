@@ -229,6 +229,11 @@ rt_field() { sed -n "s/.*real time:.*[ (]\([0-9]*\) $2.*/\1/p" "$work/logs/$1.lo
 stop_field() { sed -n "s/.*stopped.*[ :]\([0-9]*\) $2.*/\1/p" "$work/logs/$1.log" | tail -n1; }
 txok_field() { sed -n 's/.*tx ok \([0-9]*\).*/\1/p' "$work/logs/$1.log" | tail -n1; }
 
+# stalls NAME, longest_stall NAME: its wake-ups more than 2 ms late and the longest (the last "N us" of the
+# line); null from a daemon that does not count them
+stalls() { local v; v=$(rt_field "$1" stalls); echo "${v:-null}"; }
+longest_stall() { if [[ $(stalls "$1") == null ]]; then echo null; else rt_field "$1" us; fi; }
+
 # --- latencies from the bus log
 "$BIN/ecbs-decode" --csv --no-e2e dbc/ecbs.dbc "$work/bus.log" >"$work/bus.csv" 2>"$work/decode.err"
 [[ -s $work/bus.csv ]] || fail "ecbs-decode gave nothing from $work/bus.log ($(head -n2 "$work/decode.err"))"
@@ -280,8 +285,9 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
         printf '%s    "%s": {"wakeups_per_s": %s, "vs_minimal": %s, "vmhwm_kB": %s' "$sep" "$n" "$(rate $n)" \
             "$(div "$(rate $n)" "$base_rate")" "$(hwm $n)"
         if [[ -n $st && $st -gt 0 ]]; then
-            printf ', "steps": %s, "overruns": %s, "syscalls_per_step": %s, "rx_batches_per_step": %s, "tx_batches_per_step": %s, "frames_out_per_step": %s, "frames_in_per_step": %s' \
-                "$st" "$(rt_field "$n" overruns)" "$(div "$(rt_field "$n" 'loop system calls')" "$st")" \
+            printf ', "steps": %s, "overruns": %s, "stalls": %s, "longest_stall_us": %s, "syscalls_per_step": %s, "rx_batches_per_step": %s, "tx_batches_per_step": %s, "frames_out_per_step": %s, "frames_in_per_step": %s' \
+                "$st" "$(rt_field "$n" overruns)" "$(stalls "$n")" "$(longest_stall "$n")" \
+                "$(div "$(rt_field "$n" 'loop system calls')" "$st")" \
                 "$(div "$(rt_field "$n" 'receive batches')" "$st")" \
                 "$(div "$(rt_field "$n" 'send batches')" "$st")" "$(div "$(txok_field "$n")" "$st")" \
                 "$(div "$(stop_field "$n" 'frames in')" "$st")"
@@ -320,6 +326,9 @@ echo "  minimal node request -> answer:     p50 $ping_p50 us, p99 $ping_p99 us o
 echo "  ratio p50 $(div "$lever_p50" "$ping_p50"), p99 $(div "$lever_p99" "$ping_p99")"
 echo "  faults: $fault_rows of $rows rows after ${STARTUP_S} s; overruns $overruns; EBC_BrakeCmd late ${ebc_late:-?} of ${ebc_sent:-?};" \
     "GEN input timeouts $gen_timeouts; EBC faults ${ebc_faults:-?}; BMS fault events ${bms_faults:-?}; plant ticks missed ${plant_missed:-?}"
+stalls_line=
+for n in ebc gen bms plant; do stalls_line+=" $n $(stalls "$n") (longest $(longest_stall "$n") us)"; done
+echo "  stalls (wake-ups > 2 ms after their deadline):$stalls_line"
 echo "  energy: real time ${rt_energy:-?} Wh, ecbs-sim $sim_energy Wh ($energy_dev %)"
 echo "  ecbs-sim $(basename "$SIM_CONFIG"): ${sim_x_trace} x real time with its trace, ${sim_x_notrace} x without"
 echo "  $OUT/realtime.json"
