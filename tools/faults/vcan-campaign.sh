@@ -25,9 +25,9 @@
 #                       model time of its trace).
 #
 # Load. A real-time run is only a measurement when the host let every program keep its 10 ms cycle. Each
-# row says what the programs saw: the cycles they passed over (overruns) and their latest wake-up, from their
-# own "real time:" line at exit, and the host's load average (OUTDIR/host_load, written once a second from
-# outside by make faults; under User-Mode Linux the guest's own /proc/loadavg is not the host's). A run in
+# row says what the programs saw: the cycles they passed over (overruns), the stalls they counted and their
+# latest wake-up, from their own "real time:" line at exit, and the host's load average (OUTDIR/host_load,
+# written once a second from outside by make faults; under User-Mode Linux the guest's own /proc/loadavg is not the host's). A run in
 # which the EBC entered FAULT before any fault is not clean: with a stall longer than an input's timeout
 # (30 ms) it is run once more; when it is still not clean and a stall explains it, the row says "not
 # measured" with the numbers (not a miss of the system: make faults reports it and the lead reruns on a quiet
@@ -81,12 +81,13 @@ stalls() {
             for (i = 1; i <= NF; i++) {
                 if ($(i + 1) == "overruns,") o += $i
                 if ($i == "late" && $(i + 2) == "us,") { l = $(i + 1) / 1000; if (l > m) m = l }
+                if ($(i + 1) == "stalls,") st += $i
             }
             n++ }
-        END { printf "%d %d %.0f", n, o, m }')
-    read -r stall_progs stall_overruns stall_late_ms <<<"$r"
-    stall_text="$stall_overruns overruns, latest wake-up ${stall_late_ms} ms late ($stall_progs programs),"
-    stall_text+=" host load $(host_load)"
+        END { printf "%d %d %.0f %d", n, o, m, st }')
+    read -r stall_progs stall_overruns stall_late_ms stall_count <<<"$r"
+    stall_text="$stall_overruns overruns, $stall_count stalls, latest wake-up ${stall_late_ms} ms late"
+    stall_text+=" ($stall_progs programs), host load $(host_load)"
 }
 
 # start_node NAME LOG ARGS...: a daemon in the background; its pid in $node_pid and in pids[]
