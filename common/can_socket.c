@@ -241,11 +241,37 @@ int can_sock_send(can_sock_t *s, const struct can_frame *frame)
     return send_error(s, err);
 }
 
-/* Hand @n prepared messages to the kernel in one sendmmsg(2). Return: as can_sock_send_many(). */
-static int send_msgs(can_sock_t *s, struct mmsghdr *msgs, size_t n)
+/* The bytes frame @f takes on the wire of socket @s (its MTU), or 0 when its length is invalid there. */
+typedef size_t (*frame_mtu_fn)(const can_sock_t *s, const void *f);
+
+/*
+ * One sendmmsg(2) of up to CAN_SOCK_BATCH_MAX frames @frames[0..n-1], each
+ * @stride bytes apart in the caller's array and @mtu(frame) bytes long.
+ * Return: as can_sock_send_many().
+ */
+static int send_batch(can_sock_t *s, const void *frames, size_t stride, size_t n, frame_mtu_fn mtu)
 {
+    struct mmsghdr msgs[CAN_SOCK_BATCH_MAX];
+    struct iovec iov[CAN_SOCK_BATCH_MAX];
     int r;
 
+    if (s == NULL || s->fd < 0 || (frames == NULL && n > 0))
+        return -EINVAL;
+    if (n > CAN_SOCK_BATCH_MAX)
+        n = CAN_SOCK_BATCH_MAX;
+    if (n == 0)
+        return 0;
+    memset(msgs, 0, sizeof(msgs));
+    for (size_t i = 0; i < n; i++) {
+        const void *f = (const uint8_t *)frames + i * stride;
+
+        /* the kernel only reads the buffer: dropping const here is safe */
+        iov[i].iov_base = (void *)(uintptr_t)f;
+        if ((iov[i].iov_len = mtu(s, f)) == 0)
+            return -EINVAL;
+        msgs[i].msg_hdr.msg_iov = &iov[i];
+        msgs[i].msg_hdr.msg_iovlen = 1;
+    }
     do {
         r = sendmmsg(s->fd, msgs, (unsigned)n, MSG_DONTWAIT);
     } while (r < 0 && errno == EINTR);
@@ -259,28 +285,32 @@ static int send_msgs(can_sock_t *s, struct mmsghdr *msgs, size_t n)
     return r;
 }
 
+static size_t classical_mtu(const can_sock_t *s, const void *p)
+{
+    const struct can_frame *f = p;
+
+    (void)s;
+    return f->can_dlc <= CAN_MAX_DLEN ? sizeof(*f) : 0;
+}
+
+/* A classical frame is the first CAN_MTU bytes of the canfd_frame layout. */
+static size_t mixed_mtu(const can_sock_t *s, const void *p)
+{
+    const struct canfd_frame *f = p;
+
+    if ((f->flags & CANFD_FDF) == 0)
+        return f->len <= CAN_MAX_DLEN ? CAN_MTU : 0;
+    return s->fd_frames && can_fd_len_valid(f->len) ? CANFD_MTU : 0;
+}
+
 int can_sock_send_many(can_sock_t *s, const struct can_frame *frames, size_t n)
 {
-    struct mmsghdr msgs[CAN_SOCK_BATCH_MAX];
-    struct iovec iov[CAN_SOCK_BATCH_MAX];
+    return send_batch(s, frames, sizeof(*frames), n, classical_mtu);
+}
 
-    if (s == NULL || s->fd < 0 || (frames == NULL && n > 0))
-        return -EINVAL;
-    if (n > CAN_SOCK_BATCH_MAX)
-        n = CAN_SOCK_BATCH_MAX;
-    if (n == 0)
-        return 0;
-    memset(msgs, 0, sizeof(msgs));
-    for (size_t i = 0; i < n; i++) {
-        if (frames[i].can_dlc > CAN_MAX_DLEN)
-            return -EINVAL;
-        /* the kernel only reads the buffer: dropping const here is safe */
-        iov[i].iov_base = (void *)(uintptr_t)&frames[i];
-        iov[i].iov_len = sizeof(frames[i]);
-        msgs[i].msg_hdr.msg_iov = &iov[i];
-        msgs[i].msg_hdr.msg_iovlen = 1;
-    }
-    return send_msgs(s, msgs, n);
+int can_sock_send_fd_many(can_sock_t *s, const struct canfd_frame *frames, size_t n)
+{
+    return send_batch(s, frames, sizeof(*frames), n, mixed_mtu);
 }
 
 int can_sock_enable_fd(can_sock_t *s)
@@ -293,32 +323,6 @@ int can_sock_enable_fd(can_sock_t *s)
         return -errno;
     s->fd_frames = 1;
     return 0;
-}
-
-int can_sock_send_fd_many(can_sock_t *s, const struct canfd_frame *frames, size_t n)
-{
-    struct mmsghdr msgs[CAN_SOCK_BATCH_MAX];
-    struct iovec iov[CAN_SOCK_BATCH_MAX];
-
-    if (s == NULL || s->fd < 0 || (frames == NULL && n > 0))
-        return -EINVAL;
-    if (n > CAN_SOCK_BATCH_MAX)
-        n = CAN_SOCK_BATCH_MAX;
-    if (n == 0)
-        return 0;
-    memset(msgs, 0, sizeof(msgs));
-    for (size_t i = 0; i < n; i++) {
-        int fd = (frames[i].flags & CANFD_FDF) != 0;
-
-        if (fd ? (!s->fd_frames || !can_fd_len_valid(frames[i].len)) : frames[i].len > CAN_MAX_DLEN)
-            return -EINVAL;
-        /* the kernel only reads the buffer; a classical frame is the first CAN_MTU bytes of this layout */
-        iov[i].iov_base = (void *)(uintptr_t)&frames[i];
-        iov[i].iov_len = fd ? CANFD_MTU : CAN_MTU;
-        msgs[i].msg_hdr.msg_iov = &iov[i];
-        msgs[i].msg_hdr.msg_iovlen = 1;
-    }
-    return send_msgs(s, msgs, n);
 }
 
 /* Worse states win; only explicit recoveries lower the state. */
