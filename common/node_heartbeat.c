@@ -34,29 +34,42 @@ static void put(const ecbs_sig_info_t *s, uint8_t *raw, double phys)
     }
 }
 
-int node_heartbeat_build(msg_tx_t *tx, int state, int fault_code, uint32_t fault_count, uint16_t rx_errors,
-                         uint8_t data[8], uint8_t *len)
-{
-    static const char *const names[] = { "State", "FaultCode", "FaultCount", "RxErrorCount" };
-    const double values[] = { state, fault_code, fault_count, rx_errors };
-    const ecbs_msg_info_t *info = tx->info;
-    uint64_t raw_words[64] = { 0 }; /* room for the raw struct of any message, aligned */
-    uint8_t *raw = (uint8_t *)raw_words;
-    unsigned found = 0;
-    struct can_frame f;
+static const char *const names[] = { "State", "FaultCode", "FaultCount", "RxErrorCount" };
 
-    if (info->struct_size > sizeof(raw_words))
-        return -EINVAL;
+/* Which of the four signals @info has (bit k for names[k]); with @values, also write them into @raw. */
+static unsigned fields(const ecbs_msg_info_t *info, const double *values, uint8_t *raw)
+{
+    unsigned found = 0;
+
     for (size_t i = 0; i < info->signal_count; i++) {
         const ecbs_sig_info_t *s = &ecbs_sig_table[info->first_signal + i];
         for (unsigned k = 0; k < 4; k++) {
             if (strcmp(s->name, names[k]) == 0) {
-                put(s, raw, values[k]);
+                if (values != NULL)
+                    put(s, raw, values[k]);
                 found |= 1u << k;
             }
         }
     }
-    if (found != 0xFu || msg_tx_frame(tx, raw, &f) != 0)
+    return found;
+}
+
+bool node_heartbeat_fits(const ecbs_msg_info_t *info)
+{
+    return info != NULL && fields(info, NULL, NULL) == 0xFu;
+}
+
+int node_heartbeat_build(msg_tx_t *tx, int state, int fault_code, uint32_t fault_count, uint16_t rx_errors,
+                         uint8_t data[8], uint8_t *len)
+{
+    const double values[] = { state, fault_code, fault_count, rx_errors };
+    const ecbs_msg_info_t *info = tx->info;
+    uint64_t raw_words[64] = { 0 }; /* room for the raw struct of any message, aligned */
+    struct can_frame f;
+
+    if (info->struct_size > sizeof(raw_words))
+        return -EINVAL;
+    if (fields(info, values, (uint8_t *)raw_words) != 0xFu || msg_tx_frame(tx, raw_words, &f) != 0)
         return -EINVAL;
     memcpy(data, f.data, sizeof(f.data));
     *len = f.len;

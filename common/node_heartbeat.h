@@ -11,16 +11,21 @@
  *                signal's maximum;
  *   RxErrorCount node_rx_errors() of the node's receive side: frames refused
  *                + frames with a value out of range + timeouts of the
- *                protected sources.
+ *                protected sources + frames the bus layer lost (node_rx.h).
  * The fields are found by these names in the generated signal table, so the
- * four messages share one builder.
+ * four messages share one builder; common/node_sched.h calls it for the
+ * entry a node names as its heartbeat (node_sched_heartbeat()).
  */
 #ifndef ECBS_NODE_HEARTBEAT_H
 #define ECBS_NODE_HEARTBEAT_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "msg_io.h"
+
+/* node_heartbeat_fits() - @info (a message of the generated table) has the four signals. */
+bool node_heartbeat_fits(const ecbs_msg_info_t *info);
 
 /*
  * node_heartbeat_build() - the heartbeat frame of sender @tx (a *_Heartbeat

@@ -9,16 +9,11 @@
 
 #include "ecbs_assert.h"
 #include "ecbs_msgs.h"
-#include "node_heartbeat.h"
 
 /* A late cyclic send within this much of its grid point still counts as on time (one tick's jitter). */
 #define TX_LATE_TOL_us 2000u
 
-static int build_limits(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_switch(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_status(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_energy(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_heartbeat(void *ctx, uint8_t data[8], uint8_t *len);
+static int fill(void *ctx, size_t index, void *phys);
 
 static uint64_t pack_timeout_us(void)
 {
@@ -31,14 +26,9 @@ int bms_io_init(bms_io_t *io, uint64_t now_us)
 
     ECBS_ASSERT(io != NULL);
     memset(io, 0, sizeof(*io));
-    /* One build function per message the DBC lists for BMS, by its index (BMS_Ack is the shell's). */
-    static const tx_build_fn build[ECBS_BMS_TX_COUNT] = {
-        [ECBS_BMS_TX_BMS_LIMITS] = build_limits,       [ECBS_BMS_TX_BMS_PACK_SWITCH_CMD] = build_switch,
-        [ECBS_BMS_TX_BMS_PACK_STATUS] = build_status,  [ECBS_BMS_TX_BMS_ENERGY] = build_energy,
-        [ECBS_BMS_TX_BMS_HEARTBEAT] = build_heartbeat,
-    };
     if ((rc = node_rx_init(&io->rx, ecbs_bms_rx_ids, ECBS_BMS_RX_COUNT)) != 0 ||
-        (rc = node_sched_init(&io->tx, ecbs_bms_tx_ids, ECBS_BMS_TX_COUNT, build, TX_LATE_TOL_us)) != 0)
+        (rc = node_sched_init(&io->tx, ecbs_bms_tx_ids, ECBS_BMS_TX_COUNT, fill, TX_LATE_TOL_us)) != 0 ||
+        (rc = node_sched_heartbeat(&io->tx, ECBS_BMS_TX_BMS_HEARTBEAT, &io->rx)) != 0)
         return rc;
     (void)now_us; /* the grid starts at the first bms_io_tx(), as in every node */
     for (int p = 0; p < BMS_PACKS; p++) {
@@ -50,7 +40,7 @@ int bms_io_init(bms_io_t *io, uint64_t now_us)
     }
     io->in.solar_rx = RX_TIMEOUT;
     io->out.charge_pack = io->out.discharge_pack = BMS_NONE;
-    io->out.hb_state = ECBS_BMS_HEARTBEAT_STATE_INIT;
+    io->out.hb_state = io->tx.hb.state = ECBS_BMS_HEARTBEAT_STATE_INIT;
     return 0;
 }
 
@@ -122,6 +112,7 @@ void bms_io_poll(bms_io_t *io, uint64_t now_us)
 void bms_io_set_out(bms_io_t *io, const bms_out_t *out)
 {
     io->out = *out;
+    io->tx.hb = (node_hb_t){ out->hb_state, out->fault_code, out->fault_count };
 }
 
 /* BMS_NONE / 0 / 1 -> the DBC's NONE / A / B. */
@@ -129,22 +120,6 @@ static ecbs_bms_limits_charge_pack_t pack_enum(int p)
 {
     return p == 0 ? ECBS_BMS_LIMITS_CHARGE_PACK_A
                   : (p == 1 ? ECBS_BMS_LIMITS_CHARGE_PACK_B : ECBS_BMS_LIMITS_CHARGE_PACK_NONE);
-}
-
-static int build_limits(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    bms_io_t *io = ctx;
-    const bms_out_t *o = &io->out;
-    const ecbs_bms_limits_phys_t m = {
-        .charge_pack = pack_enum(o->charge_pack),
-        .discharge_pack = (ecbs_bms_limits_discharge_pack_t)pack_enum(o->discharge_pack),
-        .charge_current_limit_A = o->charge_current_limit_A,
-        .discharge_current_limit_A = o->discharge_current_limit_A,
-        .charge_voltage_max_V = o->charge_voltage_max_V,
-        .degraded = o->degraded ? ECBS_BMS_LIMITS_DEGRADED_YES : ECBS_BMS_LIMITS_DEGRADED_NO,
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_BMS_TX_BMS_LIMITS], &m, data, len);
 }
 
 /* A switch command the logic should never give goes out as OPEN. */
@@ -156,85 +131,80 @@ static int switch_raw(bms_switch_t s)
                : (int)ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_OPEN;
 }
 
-static int build_switch(void *ctx, uint8_t data[8], uint8_t *len)
+/* BMS_PackStatus of the pack whose turn it is (they alternate). */
+static void fill_status(bms_io_t *io, ecbs_bms_pack_status_phys_t *m)
 {
-    bms_io_t *io = ctx;
-    const ecbs_bms_pack_switch_cmd_phys_t m = {
-        .pack_a_switch = (ecbs_bms_pack_switch_cmd_pack_a_switch_t)switch_raw(io->out.pack[0].switch_cmd),
-        .pack_b_switch = (ecbs_bms_pack_switch_cmd_pack_b_switch_t)switch_raw(io->out.pack[1].switch_cmd),
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_BMS_TX_BMS_PACK_SWITCH_CMD], &m, data, len);
-}
-
-static int build_status(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    bms_io_t *io = ctx;
     const int p = io->status_next;
     const bms_pack_out_t *o = &io->out.pack[p];
     /* The DBC carries the protocol plan's six bits; SENSE and SWITCH show as role ISOLATED with these 0. */
     const unsigned faults = o->faults & (((unsigned)BMS_F_UT << 1) - 1u);
     const int sw = switch_raw(o->switch_cmd);
-    ecbs_bms_pack_status_phys_t m = { .pack = p };
 
+    *m = (ecbs_bms_pack_status_phys_t){ .pack = p };
     if (p == 0) {
-        m.pack_a_voltage_V = o->voltage_V;
-        m.pack_a_current_A = o->current_A;
-        m.pack_a_soc_pct = o->soc_pct;
-        m.pack_a_temperature_C = o->temperature_C;
-        m.pack_a_faults = faults;
-        m.pack_a_switch = (ecbs_bms_pack_status_pack_a_switch_t)sw;
-        m.pack_a_role = o->role; /* a role beyond ISOLATED is clamped to it */
+        m->pack_a_voltage_V = o->voltage_V;
+        m->pack_a_current_A = o->current_A;
+        m->pack_a_soc_pct = o->soc_pct;
+        m->pack_a_temperature_C = o->temperature_C;
+        m->pack_a_faults = faults;
+        m->pack_a_switch = (ecbs_bms_pack_status_pack_a_switch_t)sw;
+        m->pack_a_role = o->role; /* a role beyond ISOLATED is clamped to it */
     } else {
-        m.pack_b_voltage_V = o->voltage_V;
-        m.pack_b_current_A = o->current_A;
-        m.pack_b_soc_pct = o->soc_pct;
-        m.pack_b_temperature_C = o->temperature_C;
-        m.pack_b_faults = faults;
-        m.pack_b_switch = (ecbs_bms_pack_status_pack_b_switch_t)sw;
-        m.pack_b_role = (ecbs_bms_pack_status_pack_b_role_t)o->role;
+        m->pack_b_voltage_V = o->voltage_V;
+        m->pack_b_current_A = o->current_A;
+        m->pack_b_soc_pct = o->soc_pct;
+        m->pack_b_temperature_C = o->temperature_C;
+        m->pack_b_faults = faults;
+        m->pack_b_switch = (ecbs_bms_pack_status_pack_b_switch_t)sw;
+        m->pack_b_role = (ecbs_bms_pack_status_pack_b_role_t)o->role;
     }
     io->status_next = 1 - p;
-    return msg_tx_phys(&io->tx.tx[ECBS_BMS_TX_BMS_PACK_STATUS], &m, data, len);
 }
 
-static int build_energy(void *ctx, uint8_t data[8], uint8_t *len)
+/* The physical values of transmit entry @index from the stored outputs (the heartbeat is node_sched's). */
+static int fill(void *ctx, size_t index, void *phys)
 {
     bms_io_t *io = ctx;
     const bms_out_t *o = &io->out;
+    ecbs_bms_tx_phys_t *m = phys;
     const bool regen = io->energy_next == ECBS_BMS_ENERGY_SOURCE_REGEN;
-    const ecbs_bms_energy_phys_t m = {
-        .source = regen ? ECBS_BMS_ENERGY_SOURCE_REGEN : ECBS_BMS_ENERGY_SOURCE_SOLAR,
-        .regen_charge_Ah = regen ? o->regen_Ah : 0.0,
-        .regen_energy_Wh = regen ? o->regen_Wh : 0.0,
-        .solar_charge_Ah = regen ? 0.0 : o->solar_Ah,
-        .solar_energy_Wh = regen ? 0.0 : o->solar_Wh,
-    };
 
-    io->energy_next = 1 - io->energy_next;
-    return msg_tx_phys(&io->tx.tx[ECBS_BMS_TX_BMS_ENERGY], &m, data, len);
-}
-
-static int build_heartbeat(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    bms_io_t *io = ctx;
-    const bms_out_t *o = &io->out;
-
-    return node_heartbeat_build(&io->tx.tx[ECBS_BMS_TX_BMS_HEARTBEAT], o->hb_state, o->fault_code,
-                                o->fault_count, bms_io_rx_errors(io), data, len);
-}
-
-int bms_io_tx_restart(bms_io_t *io, uint64_t now_us)
-{
-    return node_sched_start(&io->tx, now_us);
+    switch (index) {
+    case ECBS_BMS_TX_BMS_LIMITS:
+        m->bms_limits = (ecbs_bms_limits_phys_t){
+            .charge_pack = pack_enum(o->charge_pack),
+            .discharge_pack = (ecbs_bms_limits_discharge_pack_t)pack_enum(o->discharge_pack),
+            .charge_current_limit_A = o->charge_current_limit_A,
+            .discharge_current_limit_A = o->discharge_current_limit_A,
+            .charge_voltage_max_V = o->charge_voltage_max_V,
+            .degraded = o->degraded ? ECBS_BMS_LIMITS_DEGRADED_YES : ECBS_BMS_LIMITS_DEGRADED_NO,
+        };
+        return 0;
+    case ECBS_BMS_TX_BMS_PACK_SWITCH_CMD:
+        m->bms_pack_switch_cmd = (ecbs_bms_pack_switch_cmd_phys_t){
+            .pack_a_switch = (ecbs_bms_pack_switch_cmd_pack_a_switch_t)switch_raw(o->pack[0].switch_cmd),
+            .pack_b_switch = (ecbs_bms_pack_switch_cmd_pack_b_switch_t)switch_raw(o->pack[1].switch_cmd),
+        };
+        return 0;
+    case ECBS_BMS_TX_BMS_PACK_STATUS:
+        fill_status(io, &m->bms_pack_status);
+        return 0;
+    case ECBS_BMS_TX_BMS_ENERGY: /* regen and solar alternate */
+        m->bms_energy = (ecbs_bms_energy_phys_t){
+            .source = regen ? ECBS_BMS_ENERGY_SOURCE_REGEN : ECBS_BMS_ENERGY_SOURCE_SOLAR,
+            .regen_charge_Ah = regen ? o->regen_Ah : 0.0,
+            .regen_energy_Wh = regen ? o->regen_Wh : 0.0,
+            .solar_charge_Ah = regen ? 0.0 : o->solar_Ah,
+            .solar_energy_Wh = regen ? 0.0 : o->solar_Wh,
+        };
+        io->energy_next = 1 - io->energy_next;
+        return 0;
+    default:
+        return -EINVAL;
+    }
 }
 
 int bms_io_tx(bms_io_t *io, uint64_t now_us, struct can_frame *frames, size_t max)
 {
     return node_sched_frames(&io->tx, now_us, io, frames, max);
-}
-
-uint16_t bms_io_rx_errors(const bms_io_t *io)
-{
-    return node_rx_errors(&io->rx);
 }

@@ -1,21 +1,17 @@
 /*
  * bms_io.h - the BMS's frames: received frames -> bms_in_t, bms_out_t -> frames.
  *
- * Receive: PLANT_PackSense (E2E, multiplexed by Pack, the packs alternating)
- * and PLANT_Solar (plain), the DBC's receiver list for BMS, through the one
- * dispatch (common/node_rx.h: length, E2E CRC and counter, unpack, physical
- * values). A signal outside its DBC range makes that pack's
+ * Receive: the DBC's receiver list for BMS through the one dispatch
+ * (common/node_rx.h). A signal outside its DBC range makes that pack's
  * voltage NaN (counted), so the logic takes its lost-sensing reaction. Each
- * pack has its own freshness: the E2E status covers the frame, and a pack
- * whose multiplexed half has not come for BMS_IO_PACK_TIMEOUT_CYCLES frame
- * cycles is RX_TIMEOUT even while the other pack's half keeps arriving.
+ * pack has its own freshness: the E2E status covers PLANT_PackSense, and a
+ * pack whose multiplexed half has not come for BMS_IO_PACK_TIMEOUT_CYCLES
+ * frame cycles is RX_TIMEOUT even while the other pack's half keeps arriving.
  *
- * Transmit, the DBC's transmit list for BMS (common/node_sched.h): BMS_Limits and BMS_PackSwitchCmd
- * every 10 ms (E2E), BMS_PackStatus every 50 ms (packs alternating),
- * BMS_Energy every 500 ms (regen and solar alternating), BMS_Heartbeat every
- * 100 ms. Values are clamped into their DBC ranges by the generated
- * _from_phys() (msg_tx_phys()); NaN is sent as the range's low end (0 for
- * every limit).
+ * Transmit: the DBC's transmit list for BMS at its cycle times
+ * (common/node_sched.h), BMS_PackStatus with the packs and BMS_Energy with
+ * regen and solar alternating. Values are clamped into their DBC ranges
+ * (msg_tx_phys()); NaN is sent as the range's low end.
  *
  * Pure: no sockets or clocks, so the daemon and the in-process simulator
  * share it.
@@ -33,7 +29,7 @@
 #include "node_rx.h"
 #include "node_sched.h"
 
-/* A pack's half of PLANT_PackSense missing for this many 10 ms frame cycles -> that pack RX_TIMEOUT. */
+/* A pack's half of PLANT_PackSense missing for this many of its frame cycles -> that pack RX_TIMEOUT. */
 #define BMS_IO_PACK_TIMEOUT_CYCLES 8
 
 /* What bms_io_rx() found (>= 0); negative -errno when the frame was refused. */
@@ -70,17 +66,10 @@ int bms_io_rx(bms_io_t *io, const struct can_frame *f, uint64_t now_us);
 /* bms_io_poll() - refresh every source's receive status (timeouts) into io->in; once per step. */
 void bms_io_poll(bms_io_t *io, uint64_t now_us);
 
-/* bms_io_set_out() - keep @out for the next sends. */
+/* bms_io_set_out() - keep @out for the next sends (the heartbeat's fields too). */
 void bms_io_set_out(bms_io_t *io, const bms_out_t *out);
-
-/* bms_io_tx_restart() - start the cyclic grid again at @now_us (the daemon's first tick). Return 0 or
- * -EINVAL. */
-int bms_io_tx_restart(bms_io_t *io, uint64_t now_us);
 
 /* bms_io_tx() - the frames due at @now_us into @frames[0..max-1]. Return: how many. */
 int bms_io_tx(bms_io_t *io, uint64_t now_us, struct can_frame *frames, size_t max);
-
-/* bms_io_rx_errors() - the heartbeat's RxErrorCount, node_rx_errors() (the same count in every node). */
-uint16_t bms_io_rx_errors(const bms_io_t *io);
 
 #endif /* ECBS_BMS_IO_H */

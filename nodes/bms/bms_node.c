@@ -258,7 +258,7 @@ static void on_stop(void *ctx, node_tx_t *tx)
         "%.2f Wh, %u fault events, %u rx errors",
         n->out.pack[0].soc_pct, n->out.pack[1].soc_pct, n->out.swaps, n->out.swap_aborts, n->out.regen_Ah,
         n->out.regen_Wh, n->out.solar_Ah, n->out.solar_Wh, (unsigned)n->out.fault_count,
-        (unsigned)bms_io_rx_errors(&n->io));
+        (unsigned)node_rx_errors(&n->io.rx));
 }
 
 static int check_config(void *ctx, void *const *cfgs, char *err, size_t err_len)

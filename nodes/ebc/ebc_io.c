@@ -9,14 +9,37 @@
 
 #include "ecbs_assert.h"
 #include "ecbs_msgs.h"
-#include "node_heartbeat.h"
 
 /* A late cyclic send within this much of its grid point still counts as on time (one tick's jitter). */
 #define TX_LATE_TOL_us 2000u
 
-static int build_brake_cmd(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_rear_limit(void *ctx, uint8_t data[8], uint8_t *len);
-static int build_heartbeat(void *ctx, uint8_t data[8], uint8_t *len);
+/* The physical values of EBC_BrakeCmd or EBC_RearMotorLimit from the stored outputs. */
+static int fill(void *ctx, size_t index, void *phys)
+{
+    const ebc_out_t *o = &((ebc_io_t *)ctx)->out;
+    ecbs_ebc_tx_phys_t *p = phys;
+
+    switch (index) {
+    case ECBS_EBC_TX_EBC_BRAKE_CMD:
+        p->ebc_brake_cmd = (ecbs_ebc_brake_cmd_phys_t){
+            .mode = o->mode,
+            .regen_torque_req_Nm = o->regen_torque_req_Nm,
+            .force_total_N = o->force_total_N,
+            .force_hydraulic_req_N = o->force_hydraulic_req_N,
+            .regen_share = o->regen_share,
+        };
+        return 0;
+    case ECBS_EBC_TX_EBC_REAR_MOTOR_LIMIT:
+        p->ebc_rear_motor_limit = (ecbs_ebc_rear_motor_limit_phys_t){
+            .rear_mode = o->rear_mode,
+            .rear_torque_limit_Nm = o->rear_torque_limit_Nm,
+            .rear_regen_torque_req_Nm = o->rear_regen_torque_req_Nm,
+        };
+        return 0;
+    default:
+        return -EINVAL;
+    }
+}
 
 int ebc_io_init(ebc_io_t *io, uint64_t now_us)
 {
@@ -24,15 +47,10 @@ int ebc_io_init(ebc_io_t *io, uint64_t now_us)
 
     ECBS_ASSERT(io != NULL);
     memset(io, 0, sizeof(*io));
-    /* One build function per message the DBC lists for EBC, by its index (EBC_Ack is the shell's). */
-    static const tx_build_fn build[ECBS_EBC_TX_COUNT] = {
-        [ECBS_EBC_TX_EBC_BRAKE_CMD] = build_brake_cmd,
-        [ECBS_EBC_TX_EBC_REAR_MOTOR_LIMIT] = build_rear_limit,
-        [ECBS_EBC_TX_EBC_HEARTBEAT] = build_heartbeat,
-    };
     (void)now_us; /* the grid starts at the first ebc_io_tx(), as in every node */
     if ((rc = node_rx_init(&io->rx, ecbs_ebc_rx_ids, ECBS_EBC_RX_COUNT)) != 0 ||
-        (rc = node_sched_init(&io->tx, ecbs_ebc_tx_ids, ECBS_EBC_TX_COUNT, build, TX_LATE_TOL_us)) != 0)
+        (rc = node_sched_init(&io->tx, ecbs_ebc_tx_ids, ECBS_EBC_TX_COUNT, fill, TX_LATE_TOL_us)) != 0 ||
+        (rc = node_sched_heartbeat(&io->tx, ECBS_EBC_TX_EBC_HEARTBEAT, &io->rx)) != 0)
         return rc;
     io->in.rider_rx = io->in.wheel_rx = io->in.gen_rx = io->in.gen_bus_rx = io->in.bms_rx = RX_TIMEOUT;
     io->out.mode = ECBS_EBC_BRAKE_CMD_MODE_CRUISING;
@@ -106,53 +124,12 @@ void ebc_io_poll(ebc_io_t *io, uint64_t now_us)
 void ebc_io_set_out(ebc_io_t *io, const ebc_out_t *out)
 {
     io->out = *out;
+    io->tx.hb = (node_hb_t){ out->hb_state, out->fault_code, out->fault_count };
     if (out->brake_cmd_event)
         (void)tx_sched_trigger(&io->tx.sched, ECBS_EBC_TX_EBC_BRAKE_CMD);
-}
-
-static int build_brake_cmd(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    ebc_io_t *io = ctx;
-    const ebc_out_t *o = &io->out;
-    const ecbs_ebc_brake_cmd_phys_t m = {
-        .mode = o->mode,
-        .regen_torque_req_Nm = o->regen_torque_req_Nm,
-        .force_total_N = o->force_total_N,
-        .force_hydraulic_req_N = o->force_hydraulic_req_N,
-        .regen_share = o->regen_share,
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_EBC_TX_EBC_BRAKE_CMD], &m, data, len);
-}
-
-static int build_rear_limit(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    ebc_io_t *io = ctx;
-    const ebc_out_t *o = &io->out;
-    const ecbs_ebc_rear_motor_limit_phys_t m = {
-        .rear_mode = o->rear_mode,
-        .rear_torque_limit_Nm = o->rear_torque_limit_Nm,
-        .rear_regen_torque_req_Nm = o->rear_regen_torque_req_Nm,
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_EBC_TX_EBC_REAR_MOTOR_LIMIT], &m, data, len);
-}
-
-static int build_heartbeat(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    ebc_io_t *io = ctx;
-    const ebc_out_t *o = &io->out;
-
-    return node_heartbeat_build(&io->tx.tx[ECBS_EBC_TX_EBC_HEARTBEAT], o->hb_state, o->fault_code,
-                                o->fault_count, ebc_io_rx_errors(io), data, len);
 }
 
 int ebc_io_tx(ebc_io_t *io, uint64_t now_us, struct can_frame *frames, size_t max)
 {
     return node_sched_frames(&io->tx, now_us, io, frames, max);
-}
-
-uint16_t ebc_io_rx_errors(const ebc_io_t *io)
-{
-    return node_rx_errors(&io->rx);
 }

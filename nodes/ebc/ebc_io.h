@@ -1,15 +1,12 @@
 /*
  * ebc_io.h - the EBC's frames: received frames -> ebc_in_t, ebc_out_t -> frames.
  *
- * Receive: the DBC's receiver list for EBC, through the one dispatch
- * (common/node_rx.h: msg_io's length, E2E CRC and counter, unpack, physical
- * values); a frame whose signals are outside their DBC range is counted and
- * those values become NaN, so the logic takes its "invalid value" safe
- * reaction. Timeouts come from
- * ebc_io_poll(). Transmit: EBC_BrakeCmd and EBC_RearMotorLimit every 10 ms,
- * EBC_Heartbeat every 100 ms, the DBC's transmit list for EBC with its cycle
- * times (common/node_sched.h); a step output with
- * brake_cmd_event asks the scheduler for an immediate EBC_BrakeCmd.
+ * Receive: the DBC's receiver list for EBC through the one dispatch
+ * (common/node_rx.h); a signal outside its DBC range arrives as NaN, so the
+ * logic takes its "invalid value" safe reaction; timeouts come from
+ * ebc_io_poll(). Transmit: the DBC's transmit list for EBC at its cycle
+ * times (common/node_sched.h); brake_cmd_event asks for an early
+ * EBC_BrakeCmd.
  *
  * Pure: no sockets or clocks (frames and now_us come in), so the daemon and
  * the in-process simulator share it.
@@ -52,18 +49,18 @@ int ebc_io_rx(ebc_io_t *io, const struct can_frame *f, uint64_t now_us);
 /* ebc_io_poll() - refresh every source's receive status (timeouts) into io->in; once per step. */
 void ebc_io_poll(ebc_io_t *io, uint64_t now_us);
 
-/* ebc_io_set_out() - keep @out for the next sends; brake_cmd_event requests an immediate EBC_BrakeCmd. */
+/*
+ * ebc_io_set_out() - keep @out for the next sends (the heartbeat's fields too); brake_cmd_event requests an
+ * EBC_BrakeCmd now, or once the DBC's GenMsgDelayTime since its last send has passed.
+ */
 void ebc_io_set_out(ebc_io_t *io, const ebc_out_t *out);
 
 /*
  * ebc_io_tx() - the frames due at @now_us (cyclic and event), built from the
- * stored outputs, into @frames[0..max-1]. The first call starts the 10 ms /
- * 100 ms grid at its @now_us (whatever clock the caller uses) and sends every
- * frame. Return: how many.
+ * stored outputs, into @frames[0..max-1]. The first call starts the grid at
+ * its @now_us (whatever clock the caller uses) and sends every frame.
+ * Return: how many.
  */
 int ebc_io_tx(ebc_io_t *io, uint64_t now_us, struct can_frame *frames, size_t max);
-
-/* ebc_io_rx_errors() - the heartbeat's RxErrorCount, node_rx_errors() (the same count in every node). */
-uint16_t ebc_io_rx_errors(const ebc_io_t *io);
 
 #endif /* ECBS_EBC_IO_H */

@@ -14,48 +14,44 @@
 
 #include "ecbs_assert.h"
 #include "ecbs_msgs.h"
-#include "node_heartbeat.h"
 
-/* A tick's jitter of half a 10 ms cycle still counts as on time. */
+/* A tick's jitter of half a cycle still counts as on time. */
 #define TX_LATE_TOL_us 5000u
 
 /* ---- transmit ---------------------------------------------------------- */
 
-static int build_power_stage_cmd(void *ctx, uint8_t data[8], uint8_t *len)
+static int fill(void *ctx, size_t index, void *phys)
 {
-    gen_io_t *io = ctx;
-    const ecbs_gen_power_stage_cmd_phys_t m = {
-        .enable = io->out.enable ? ECBS_GEN_POWER_STAGE_CMD_ENABLE_ON : ECBS_GEN_POWER_STAGE_CMD_ENABLE_OFF,
-        .phase_current_setpoint_A = io->out.phase_current_setpoint_A,
-    };
+    const gen_io_t *io = ctx;
+    ecbs_gen_tx_phys_t *p = phys;
 
-    return msg_tx_phys(&io->tx.tx[ECBS_GEN_TX_GEN_POWER_STAGE_CMD], &m, data, len);
-}
-
-static int build_status(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    gen_io_t *io = ctx;
-    const ecbs_gen_status_phys_t m = {
-        .state = io->out.state,
-        .torque_actual_Nm = io->out.torque_actual_Nm,
-        .torque_available_Nm = io->out.torque_available_Nm,
-        .faults = (ecbs_gen_status_faults_t)gen_io_status_faults(io, io->out.faults | io->out.held_faults),
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_GEN_TX_GEN_STATUS], &m, data, len);
-}
-
-static int build_bus_status(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    gen_io_t *io = ctx;
-    /* The DBC's Power is 0..20000 W: a motoring (negative) bus power goes out as 0. */
-    const ecbs_gen_bus_status_phys_t m = {
-        .bus_voltage_V = io->out.bus_voltage_V,
-        .bus_current_A = io->out.bus_current_A,
-        .power_W = io->out.power_W,
-    };
-
-    return msg_tx_phys(&io->tx.tx[ECBS_GEN_TX_GEN_BUS_STATUS], &m, data, len);
+    switch (index) {
+    case ECBS_GEN_TX_GEN_POWER_STAGE_CMD:
+        p->gen_power_stage_cmd = (ecbs_gen_power_stage_cmd_phys_t){
+            .enable =
+                io->out.enable ? ECBS_GEN_POWER_STAGE_CMD_ENABLE_ON : ECBS_GEN_POWER_STAGE_CMD_ENABLE_OFF,
+            .phase_current_setpoint_A = io->out.phase_current_setpoint_A,
+        };
+        return 0;
+    case ECBS_GEN_TX_GEN_STATUS:
+        p->gen_status = (ecbs_gen_status_phys_t){
+            .state = io->out.state,
+            .torque_actual_Nm = io->out.torque_actual_Nm,
+            .torque_available_Nm = io->out.torque_available_Nm,
+            .faults =
+                (ecbs_gen_status_faults_t)gen_io_status_faults(io, io->out.faults | io->out.held_faults),
+        };
+        return 0;
+    case ECBS_GEN_TX_GEN_BUS_STATUS: /* a motoring (negative) power goes out as the range's low end */
+        p->gen_bus_status = (ecbs_gen_bus_status_phys_t){
+            .bus_voltage_V = io->out.bus_voltage_V,
+            .bus_current_A = io->out.bus_current_A,
+            .power_W = io->out.power_W,
+        };
+        return 0;
+    default:
+        return -EINVAL;
+    }
 }
 
 /* The sources' receive statuses now: the fault reports tell a silent source from a failing one. */
@@ -66,15 +62,15 @@ static gen_sources_t sources(const gen_io_t *io)
                             node_rx_status(&io->rx, ECBS_GEN_RX_BMS_LIMITS) };
 }
 
-static int build_heartbeat(void *ctx, uint8_t data[8], uint8_t *len)
+/* Keep @out (and the fault count of @g, when given) for the frames built next, the heartbeat's fields too. */
+static void set_out(gen_io_t *io, const gen_t *g, const gen_out_t *out)
 {
-    gen_io_t *io = ctx;
-
-    return node_heartbeat_build(
-        &io->tx.tx[ECBS_GEN_TX_GEN_HEARTBEAT],
-        gen_heartbeat_state(io->seen_cmd && io->seen_sense, io->out.state, io->out.faults),
-        gen_io_heartbeat_fault_code(io, io->out.faults | io->out.held_faults), io->fault_count,
-        gen_io_rx_errors(io), data, len);
+    io->out = *out;
+    if (g != NULL)
+        io->fault_count = g->fault_count;
+    io->tx.hb =
+        (node_hb_t){ gen_heartbeat_state(io->seen_cmd && io->seen_sense, out->state, out->faults),
+                     gen_io_heartbeat_fault_code(io, out->faults | out->held_faults), io->fault_count };
 }
 
 uint8_t gen_io_status_faults(const gen_io_t *io, uint8_t faults)
@@ -87,31 +83,19 @@ ecbs_gen_heartbeat_fault_code_t gen_io_heartbeat_fault_code(const gen_io_t *io, 
     return gen_heartbeat_fault_code(faults, sources(io));
 }
 
-uint16_t gen_io_rx_errors(const gen_io_t *io)
-{
-    return node_rx_errors(&io->rx);
-}
-
 int gen_io_tx(gen_io_t *io, const gen_t *g, const gen_out_t *out, uint64_t now_us, struct can_frame *frames,
               size_t max)
 {
     ECBS_ASSERT(io != NULL && g != NULL && out != NULL && (frames != NULL || max == 0));
 
-    io->out = *out;
-    io->fault_count = g->fault_count;
+    set_out(io, g, out);
     return node_sched_frames(&io->tx, now_us, io, frames, max);
-}
-
-int gen_io_tx_restart(gen_io_t *io, uint64_t now_us)
-{
-    ECBS_ASSERT(io != NULL);
-    return node_sched_start(&io->tx, now_us);
 }
 
 int gen_io_build(gen_io_t *io, int index, const gen_out_t *out, struct can_frame *frame)
 {
     ECBS_ASSERT(io != NULL && out != NULL && frame != NULL);
-    io->out = *out;
+    set_out(io, NULL, out);
     return index < 0 ? -EINVAL : node_sched_build(&io->tx, (size_t)index, io, frame);
 }
 
@@ -165,15 +149,9 @@ int gen_io_init(gen_io_t *io, uint64_t now_us)
     memset(io, 0, sizeof(*io));
     int rc;
 
-    /* One build function per message the DBC lists for GEN, by its index (GEN_Ack is the shell's). */
-    static const tx_build_fn build[ECBS_GEN_TX_COUNT] = {
-        [ECBS_GEN_TX_GEN_POWER_STAGE_CMD] = build_power_stage_cmd,
-        [ECBS_GEN_TX_GEN_STATUS] = build_status,
-        [ECBS_GEN_TX_GEN_BUS_STATUS] = build_bus_status,
-        [ECBS_GEN_TX_GEN_HEARTBEAT] = build_heartbeat,
-    };
     if ((rc = node_rx_init(&io->rx, ecbs_gen_rx_ids, ECBS_GEN_RX_COUNT)) != 0 ||
-        (rc = node_sched_init(&io->tx, ecbs_gen_tx_ids, ECBS_GEN_TX_COUNT, build, TX_LATE_TOL_us)) != 0)
+        (rc = node_sched_init(&io->tx, ecbs_gen_tx_ids, ECBS_GEN_TX_COUNT, fill, TX_LATE_TOL_us)) != 0 ||
+        (rc = node_sched_heartbeat(&io->tx, ECBS_GEN_TX_GEN_HEARTBEAT, &io->rx)) != 0)
         return rc;
     /* Inputs start as "never received": the logic sees RX_TIMEOUT and reacts. */
     io->in.cmd_rx = io->in.sense_rx = io->in.bms_rx = RX_TIMEOUT;

@@ -1,12 +1,10 @@
 /*
  * gen_io.h - the front generator's I/O layer: CAN frames <-> gen_in_t / gen_out_t.
  *
- * Receive: EBC_BrakeCmd, PLANT_GenSense, BMS_Limits, the DBC's receiver list
- * for GEN, through the one dispatch (common/node_rx.h: E2E check, unpack,
- * physical values, a value outside its DBC range NaN and counted).
- * Send: GEN_PowerStageCmd, GEN_Status, GEN_BusStatus (10 ms, E2E protected)
- * and GEN_Heartbeat (100 ms), the DBC's transmit list for GEN with its cycle
- * times (common/node_sched.h).
+ * Receive: the DBC's receiver list for GEN through the one dispatch
+ * (common/node_rx.h: E2E check, unpack, physical values, a value outside its
+ * DBC range NaN and counted). Send: the DBC's transmit list for GEN at its
+ * cycle times (common/node_sched.h).
  *
  * Pure: no sockets, clocks, files, malloc or logs. The daemon (main.c) and
  * the in-process simulator both drive it with struct can_frame and now_us.
@@ -59,13 +57,6 @@ int gen_io_tx(gen_io_t *io, const gen_t *g, const gen_out_t *out, uint64_t now_u
               size_t max);
 
 /*
- * gen_io_tx_restart() - start the TX schedule again at @now_us (the daemon
- * calls it at its first tick, whose clock it did not know at init).
- * Return: 0 or -EINVAL.
- */
-int gen_io_tx_restart(gen_io_t *io, uint64_t now_us);
-
-/*
  * gen_io_build() - one frame of entry @index (ECBS_GEN_TX_*) carrying @out, now,
  * outside the schedule (e.g. a last "power stage off" on exit). E2E frames
  * take the next counter. Return: 0, or -EINVAL (bad index, build failure).
@@ -76,8 +67,5 @@ int gen_io_build(gen_io_t *io, int index, const gen_out_t *out, struct can_frame
  * of the fault causes @faults with the sources' receive statuses now. */
 uint8_t gen_io_status_faults(const gen_io_t *io, uint8_t faults);
 ecbs_gen_heartbeat_fault_code_t gen_io_heartbeat_fault_code(const gen_io_t *io, uint8_t faults);
-
-/* gen_io_rx_errors() - the heartbeat's RxErrorCount, node_rx_errors() (the same count in every node). */
-uint16_t gen_io_rx_errors(const gen_io_t *io);
 
 #endif /* ECBS_GEN_IO_H */

@@ -129,7 +129,7 @@ static void on_stop(void *ctx, node_tx_t *tx)
     if (gen_io_build(&n->io, ECBS_GEN_TX_GEN_POWER_STAGE_CMD, &off, &f) == 0)
         (void)node_tx_send(tx, &f);
     log_info("stopping: %.3f Wh delivered, %u fault events, %u rx errors", n->out.energy_Wh,
-             (unsigned)n->g.fault_count, (unsigned)gen_io_rx_errors(&n->io));
+             (unsigned)n->g.fault_count, (unsigned)node_rx_errors(&n->io.rx));
     /* Every E2E-protected source of the node's receive list (the lockstep's are the shell's). */
     for (size_t i = 0; i < n->io.rx.n; i++) {
         if (n->io.rx.ids[i].if_active || !n->io.rx.rx[i].info->e2e)

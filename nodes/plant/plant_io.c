@@ -12,11 +12,9 @@
 #include <errno.h>
 #include <string.h>
 
-#include "node_heartbeat.h"
-
 const char *const plant_node_names[PLANT_NODES] = { "EBC", "GEN", "BMS" };
 
-static int build(void *ctx, uint8_t data[8], uint8_t *len);
+static int fill(void *ctx, size_t which, void *phys);
 
 int plant_io_init(plant_io_t *io, uint64_t now_us)
 {
@@ -24,18 +22,14 @@ int plant_io_init(plant_io_t *io, uint64_t now_us)
 
     memset(io, 0, sizeof(*io));
     rc |= node_rx_init(&io->rx, ecbs_plant_rx_ids, ECBS_PLANT_RX_COUNT);
-    /* One builder for every sensor frame (it looks at which is due); PLANT_Sync goes last, separately. */
-    static const tx_build_fn builders[ECBS_PLANT_TX_COUNT] = {
-        [ECBS_PLANT_TX_PLANT_RIDER_INPUT] = build, [ECBS_PLANT_TX_PLANT_WHEEL_SPEED] = build,
-        [ECBS_PLANT_TX_PLANT_GEN_SENSE] = build,   [ECBS_PLANT_TX_PLANT_PACK_SENSE] = build,
-        [ECBS_PLANT_TX_PLANT_SOLAR] = build,       [ECBS_PLANT_TX_PLANT_HEARTBEAT] = build,
-    };
     /* Half a tick of tolerance: a grid point reached within the same tick is on time. */
-    rc |= node_sched_init(&io->tx, ecbs_plant_tx_ids, ECBS_PLANT_TX_COUNT, builders, 5000);
+    rc |= node_sched_init(&io->tx, ecbs_plant_tx_ids, ECBS_PLANT_TX_COUNT, fill, 5000);
+    rc |= node_sched_heartbeat(&io->tx, ECBS_PLANT_TX_PLANT_HEARTBEAT, &io->rx);
     rc |= msg_tx_init(&io->sync, ECBS_PLANT_SYNC_FRAME_ID);
     if (rc != 0)
         return -EINVAL;
     io->in.brake_status = io->in.rear_status = io->in.gen_cmd_status = io->in.switch_status = RX_TIMEOUT;
+    io->tx.hb.state = ECBS_PLANT_HEARTBEAT_STATE_RUNNING; /* the plant has no degraded states of its own */
     (void)now_us; /* the grid starts at the first plant_io_tx(), as in every node */
     return 0;
 }
@@ -135,24 +129,28 @@ void plant_io_poll(plant_io_t *io, uint64_t now_us)
     io->in.switch_status = node_rx_poll(&io->rx, ECBS_PLANT_RX_BMS_PACK_SWITCH_CMD, now_us);
 }
 
-/* The physical values of sensor frame @which, into @m (the message's _phys_t). */
-static void sensor_values(plant_io_t *io, size_t which, const plant_out_t *o, void *m)
+/* The physical values of sensor frame @which from the outputs of plant_io_tx(). */
+static int fill(void *ctx, size_t which, void *phys)
 {
+    plant_io_t *io = ctx;
+    const plant_out_t *o = io->cur_out;
+    ecbs_plant_tx_phys_t *m = phys;
+
     switch (which) {
     case ECBS_PLANT_TX_PLANT_RIDER_INPUT:
-        *(ecbs_plant_rider_input_phys_t *)m = (ecbs_plant_rider_input_phys_t){
-            .lever1_pct = o->lever1_pct, .lever2_pct = o->lever2_pct, .throttle_pct = o->throttle_pct
-        };
+        m->plant_rider_input = (ecbs_plant_rider_input_phys_t){ .lever1_pct = o->lever1_pct,
+                                                                .lever2_pct = o->lever2_pct,
+                                                                .throttle_pct = o->throttle_pct };
         break;
     case ECBS_PLANT_TX_PLANT_WHEEL_SPEED:
-        *(ecbs_plant_wheel_speed_phys_t *)m = (ecbs_plant_wheel_speed_phys_t){
+        m->plant_wheel_speed = (ecbs_plant_wheel_speed_phys_t){
             .front_wheel_speed_kmph = o->front_wheel_kmh,
             .rear_wheel_speed_kmph = o->rear_wheel_kmh,
             .vehicle_accel_mps2 = o->accel_mps2,
         };
         break;
     case ECBS_PLANT_TX_PLANT_GEN_SENSE:
-        *(ecbs_plant_gen_sense_phys_t *)m = (ecbs_plant_gen_sense_phys_t){
+        m->plant_gen_sense = (ecbs_plant_gen_sense_phys_t){
             .phase_current_A = o->gen_phase_current_A,
             .bus_voltage_V = o->gen_bus_V,
             .bus_current_A = o->gen_bus_A,
@@ -161,7 +159,7 @@ static void sensor_values(plant_io_t *io, size_t which, const plant_out_t *o, vo
         };
         break;
     case ECBS_PLANT_TX_PLANT_PACK_SENSE: {
-        ecbs_plant_pack_sense_phys_t *ps = m;
+        ecbs_plant_pack_sense_phys_t *ps = &m->plant_pack_sense;
         const int k = io->next_pack;
 
         *ps = (ecbs_plant_pack_sense_phys_t){ .pack = k == 0 ? ECBS_PLANT_PACK_SENSE_PACK_A
@@ -180,48 +178,23 @@ static void sensor_values(plant_io_t *io, size_t which, const plant_out_t *o, vo
         io->next_pack = 1 - k;
         break;
     }
-    default: /* PLANT_Solar */
-        *(ecbs_plant_solar_phys_t *)m = (ecbs_plant_solar_phys_t){
+    case ECBS_PLANT_TX_PLANT_SOLAR:
+        m->plant_solar = (ecbs_plant_solar_phys_t){
             .solar_current_A = o->solar_A,
             .solar_voltage_V = o->solar_V,
             .mppt_state = (ecbs_plant_solar_mppt_state_t)o->mppt_state,
         };
         break;
+    default:
+        return -EINVAL;
     }
-}
-
-/* The frame the schedule is building (io->building, set by plant_io_tx()) from io->cur_out. */
-static int build(void *ctx, uint8_t data[8], uint8_t *len)
-{
-    plant_io_t *io = ctx;
-    const size_t which = io->building;
-
-    if (which == ECBS_PLANT_TX_PLANT_HEARTBEAT) /* RUNNING: the plant has no degraded states of its own */
-        return node_heartbeat_build(&io->tx.tx[which], ECBS_PLANT_HEARTBEAT_STATE_RUNNING,
-                                    ECBS_PLANT_HEARTBEAT_FAULT_CODE_NONE, io->fault_count,
-                                    node_rx_errors(&io->rx), data, len);
-    uint64_t m[32]; /* room for any sensor frame's physical struct */
-
-    sensor_values(io, which, io->cur_out, m);
-    return msg_tx_phys(&io->tx.tx[which], m, data, len);
+    return 0;
 }
 
 int plant_io_tx(plant_io_t *io, const plant_out_t *out, uint64_t now_us, struct can_frame *frames)
 {
-    size_t due[ECBS_PLANT_TX_COUNT];
-    int k = 0;
-
-    if (!io->tx.started && node_sched_start(&io->tx, now_us) != 0)
-        return 0;
-    int n = tx_sched_due(&io->tx.sched, now_us, due, ECBS_PLANT_TX_COUNT);
-
     io->cur_out = out;
-    for (int i = 0; i < n; i++) {
-        io->building = due[i];
-        if (node_sched_build(&io->tx, due[i], io, &frames[k]) == 0)
-            k++;
-    }
-    return k;
+    return node_sched_frames(&io->tx, now_us, io, frames, PLANT_TX_MAX);
 }
 
 int plant_io_sync(plant_io_t *io, uint32_t tick, uint32_t period_ms, struct can_frame *f)

@@ -26,7 +26,7 @@
 #include "recorder.h"
 #include "node_sched.h"
 
-/* Lockstep nodes, in the order of their Ack ids (0x6F1..0x6F3). */
+/* Lockstep nodes, in the order of their Ack ids. */
 enum { PLANT_NODE_EBC = 0, PLANT_NODE_GEN = 1, PLANT_NODE_BMS = 2, PLANT_NODES = 3 };
 extern const char *const plant_node_names[PLANT_NODES];
 
@@ -36,12 +36,10 @@ typedef struct {
     node_rx_t rx;    /* the DBC's receiver list for PLANT: frames, foreign, rejected, out_of_range */
     node_sched_t tx; /* the DBC's transmit list for PLANT, indexed by ECBS_PLANT_TX_<MSG> */
     msg_tx_t sync;   /* PLANT_Sync (CyclicIfActive), sent by the lockstep master */
-    size_t building; /* the entry being built (plant_io_tx()) */
-    const plant_out_t *cur_out; /* the outputs it is built from */
+    const plant_out_t *cur_out; /* the outputs plant_io_tx() builds from */
     int next_pack;              /* PLANT_PackSense alternates A, B */
     plant_in_t in;
     plant_obs_t obs;
-    uint16_t fault_count; /* for PLANT_Heartbeat */
 } plant_io_t;
 
 /* plant_io_init() - Return: 0, or -errno if the DBC lacks a message the plant needs. */

@@ -115,7 +115,7 @@ static void test_bad_frames(void **state)
     f = mk_frame(ECBS_PLANT_PACK_SENSE_FRAME_ID, sense_b, 6);
     assert_true(bms_io_rx(&io, &f, 31000) < 0);
     assert_int_equal(io.rx.rejected, 3);
-    assert_true(bms_io_rx_errors(&io) >= 3);
+    assert_true(node_rx_errors(&io.rx) >= 3);
 }
 
 /* A sender of PLANT_PackSense for the tests below (msg_io stamps counter and CRC). */

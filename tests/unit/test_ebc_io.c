@@ -108,7 +108,7 @@ static void test_rx_golden(void **state)
     assert_int_equal(ebc_io_rx(&io, &f, 1000), EBC_IO_RX_OTHER);
     assert_int_equal(io.rx.foreign, 2);
     assert_int_equal(io.rx.rejected, 0);
-    assert_int_equal(ebc_io_rx_errors(&io), 0);
+    assert_int_equal(node_rx_errors(&io.rx), 0);
 }
 
 /*
@@ -136,7 +136,7 @@ static void test_rx_refused_and_timeout(void **state)
     assert_float_equal(io.in.lever1_pct, 40.0, 1e-9);
     assert_int_equal(io.in.rider_rx, RX_OK);
     assert_int_equal(io.rx.rejected, 1);
-    assert_int_equal(ebc_io_rx_errors(&io), 1);
+    assert_int_equal(node_rx_errors(&io.rx), 1);
 
     f = mk_frame(0x100, RIDER_C0, 6); /* counter 0 again: stale */
     assert_int_equal(ebc_io_rx(&io, &f, 10000), -EBADMSG);
@@ -152,7 +152,7 @@ static void test_rx_refused_and_timeout(void **state)
     assert_int_equal(io.in.bms_rx, RX_OK);
     ebc_io_poll(&io, 31000);
     assert_int_equal(io.in.bms_rx, RX_TIMEOUT);
-    assert_int_equal(ebc_io_rx_errors(&io), 1);
+    assert_int_equal(node_rx_errors(&io.rx), 1);
 }
 
 /*
@@ -295,11 +295,14 @@ static void test_tx_golden_and_back(void **state)
 
 /*
  * Cases: the schedule - at 0 all three frames (brake, rear, heartbeat); at
- * 5 ms nothing; at 10 ms brake and rear; a lever event at 13 ms sends one
- * extra EBC_BrakeCmd at once (only it, counted early), one at 20 ms rides
- * on the cyclic send (counted merged); at 100 ms the heartbeat again, with
- * State, FaultCode, FaultCount and RxErrorCount from the outputs and the
- * refusal counters.
+ * 5 ms nothing; at 10 ms brake and rear; a lever event at 13 ms waits out
+ * EBC_BrakeCmd's GenMsgDelayTime from the 10 ms send: the DBC says 5 ms, so
+ * at 13 ms nothing (this case once sent at 13 ms, when the gap was the EBC's
+ * own setting and the schedule kept none), at 10 ms + GenMsgDelayTime one
+ * extra EBC_BrakeCmd (only it, counted early); one at 20 ms rides on the
+ * cyclic send (counted merged); at 100 ms the heartbeat again, with State,
+ * FaultCode, FaultCount and RxErrorCount from the outputs and the refusal
+ * counters.
  */
 static void test_tx_schedule_and_event(void **state)
 {
@@ -323,7 +326,10 @@ static void test_tx_schedule_and_event(void **state)
     o.fault_code = ECBS_EBC_HEARTBEAT_FAULT_CODE_BMS_TIMEOUT;
     o.fault_count = 7;
     ebc_io_set_out(&io, &o);
-    assert_int_equal(ebc_io_tx(&io, 13000, fr, 4), 1);
+    /* The case needs a gap of more than 3 ms and less than the 10 ms cycle, as the DBC's is. */
+    assert_true(ECBS_EBC_BRAKE_CMD_DELAY_TIME_MS > 3 && ECBS_EBC_BRAKE_CMD_DELAY_TIME_MS < 10);
+    assert_int_equal(ebc_io_tx(&io, 13000, fr, 4), 0);
+    assert_int_equal(ebc_io_tx(&io, 10000 + ECBS_EBC_BRAKE_CMD_DELAY_TIME_MS * 1000u, fr, 4), 1);
     assert_int_equal(fr[0].can_id, 0x080);
     ecbs_ebc_brake_cmd_t m;
     assert_int_equal(ecbs_ebc_brake_cmd_unpack(&m, fr[0].data, fr[0].len), 0);

@@ -194,14 +194,14 @@ static void test_rx_signed_and_bad_crc(void **state)
     assert_int_equal(in.cmd_rx, RX_ERROR);
     assert_float_equal(in.regen_torque_req_Nm, 89.1, 1e-9);
     assert_int_equal(e2e_rx_counters(&io.rx.rx[ECBS_GEN_RX_EBC_BRAKE_CMD].e2e)->wrong_crc, 2);
-    assert_int_equal(gen_io_rx_errors(&io), 2);
+    assert_int_equal(node_rx_errors(&io.rx), 2);
     /* frames the daemon's sockets lost (queue or controller overflow) count too */
     node_rx_note_bus_lost(5);
-    assert_int_equal(gen_io_rx_errors(&io), 7);
+    assert_int_equal(node_rx_errors(&io.rx), 7);
     node_rx_note_bus_lost(70000);
-    assert_int_equal(gen_io_rx_errors(&io), 65535);
+    assert_int_equal(node_rx_errors(&io.rx), 65535);
     node_rx_note_bus_lost(0);
-    assert_int_equal(gen_io_rx_errors(&io), 2);
+    assert_int_equal(node_rx_errors(&io.rx), 2);
 }
 
 /*
@@ -372,7 +372,7 @@ static void test_tx_clamps_decode_back(void **state)
 
 /*
  * Cases: gen_io_build() gives the golden PowerStageCmd (counter 0) outside
- * the schedule and rejects an unknown index; after gen_io_tx_restart() at a
+ * the schedule and rejects an unknown index; after node_sched_start() at a
  * later clock every entry is due at once again, then the 10 ms ones 10 ms
  * later (the grid moved with the restart).
  */
@@ -390,7 +390,7 @@ static void test_build_and_restart(void **state)
     assert_memory_equal(f[0].data, PS_C0, 4);
     assert_int_equal(gen_io_build(&io, ECBS_GEN_TX_COUNT, &out, &f[0]), -EINVAL);
 
-    assert_int_equal(gen_io_tx_restart(&io, T0_us + 5000), 0);
+    assert_int_equal(node_sched_start(&io.tx, T0_us + 5000), 0);
     assert_int_equal(gen_io_tx(&io, &g, &out, T0_us + 5000, f, 8), 4);
     assert_int_equal(gen_io_tx(&io, &g, &out, T0_us + 14000, f, 8), 0);
     assert_int_equal(gen_io_tx(&io, &g, &out, T0_us + 15000, f, 8), 3);

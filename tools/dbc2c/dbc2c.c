@@ -373,6 +373,12 @@ static void emit_rx_lists_decl(gen_t *g, out_t *o)
 {
     const char *p = g->pfx.snake;
 
+    if (g->count > 0) {
+        emit(o, "/* One buffer for the physical values of any message. */\ntypedef union {\n");
+        for (size_t k = 0; k < g->count; k++)
+            emit(o, "    %s_phys_t %s;\n", g->msgs[k].func, g->msgs[k].cname.snake);
+        emit(o, "} %s_any_phys_t;\n\n", p);
+    }
     emit(o, "/* ---------------------------------------------------------------------------\n");
     emit(o, " * Receive lists, one per BU_ node: the messages of which the node receives at\n"
             " * least one signal (the SG_ receiver lists), in DBC order. if_active: sent only\n"
@@ -404,7 +410,10 @@ static void emit_rx_lists_decl(gen_t *g, out_t *o)
         size_t count = tx_count(g, node);
         if (to_cname(node, &nc) != 0)
             continue;
-        emit(o, "/* %s sends %zu message(s): their index in %s_%s_tx_ids[]. */\n", node, count, p, nc.snake);
+        emit(o,
+             "/* %s sends %zu message(s): their index in %s_%s_tx_ids[], and one buffer for the\n"
+             " * physical values of any of them. */\n",
+             node, count, p, nc.snake);
         emit(o, "#define %s_%s_TX_COUNT (%zuu)\n", g->pfx.upper, nc.upper, count);
         emit(o, "extern const %s_tx_id_t %s_%s_tx_ids[];\n", p, p, nc.snake);
         if (count > 0) {
@@ -414,7 +423,12 @@ static void emit_rx_lists_decl(gen_t *g, out_t *o)
                 if (strcmp(g->msgs[k].msg->sender, node) == 0)
                     emit(o, "    %s_%s_TX_%s = %zu,\n", g->pfx.upper, nc.upper, g->msgs[k].cname.upper,
                          idx++);
-            emit(o, "};\n");
+            /* The node's transmit builder fills one member of this (common/node_sched.h). */
+            emit(o, "};\ntypedef union {\n");
+            for (size_t k = 0; k < g->count; k++)
+                if (strcmp(g->msgs[k].msg->sender, node) == 0)
+                    emit(o, "    %s_phys_t %s;\n", g->msgs[k].func, g->msgs[k].cname.snake);
+            emit(o, "} %s_%s_tx_phys_t;\n", p, nc.snake);
         }
         emit(o, "\n");
     }
@@ -459,9 +473,9 @@ static void emit_rx_lists_def(gen_t *g, out_t *o)
         for (size_t k = 0; k < g->count; k++) {
             const dbc_message_t *m = g->msgs[k].msg;
             if (strcmp(m->sender, node) == 0)
-                emit(o, "    { %s_FRAME_ID, %s, %s_CYCLE_TIME_MS, %uu, %s, %zuu }, /* %s */\n",
-                     g->msgs[k].macro, m->extended ? "true" : "false", g->msgs[k].macro,
-                     delay_time_ms(g->dbc, m), sent_if_active(g->dbc, m) ? "true" : "false", k, m->name);
+                emit(o, "    { %s_FRAME_ID, %s, %s_CYCLE_TIME_MS, %s_DELAY_TIME_MS, %s, %zuu }, /* %s */\n",
+                     g->msgs[k].macro, m->extended ? "true" : "false", g->msgs[k].macro, g->msgs[k].macro,
+                     sent_if_active(g->dbc, m) ? "true" : "false", k, m->name);
         }
         if (tx_count(g, node) == 0)
             emit(o, "    { 0u, false, 0u, 0u, false, 0u }, /* none: a placeholder, the count is 0 */\n");
@@ -511,6 +525,10 @@ static void emit_header(gen_t *g, out_t *o)
         emit(o, "#define %s_IS_EXTENDED   (%d)\n", mi->macro, m->extended ? 1 : 0);
         emit(o, "#define %s_LENGTH        (%uu)\n", mi->macro, (unsigned)m->dlc);
         emit(o, "#define %s_CYCLE_TIME_MS (%uu)\n", mi->macro, (unsigned)m->cycle_time_ms);
+        emit(o,
+             "#define %s_DELAY_TIME_MS (%uu) /* GenMsgDelayTime: an event send keeps this gap to the last "
+             "send; 0 none */\n",
+             mi->macro, delay_time_ms(g->dbc, m));
         if (m->e2e) {
             emit(o, "#define %s_E2E_DATA_ID   (0x%04Xu)\n", mi->macro, (unsigned)m->e2e_data_id);
             emit(o, "#define %s_E2E_MAX_DELTA_COUNTER (%uu)\n", mi->macro, (unsigned)m->e2e_max_delta);
