@@ -567,9 +567,13 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
         }
     }
 
-    /* Event-triggered command: a mode change or a lever step since the last event. */
+    /*
+     * Event-triggered command: a mode change or a lever step since the last
+     * event, at most one per the DBC's GenMsgDelayTime of EBC_BrakeCmd (the
+     * transmit schedule keeps the same gap from its cyclic sends).
+     */
     bool lever_step = lever_valid && fabs(lever_raw_pct - s->event_lever_pct) >= c->event_delta_pct;
-    bool gap_ok = !s->event_sent_once || elapsed(now_us, s->event_last_us, c->event_min_gap_ms);
+    bool gap_ok = !s->event_sent_once || elapsed(now_us, s->event_last_us, ECBS_EBC_BRAKE_CMD_DELAY_TIME_MS);
     if ((mode != s->mode || lever_step) && gap_ok &&
         s->latch[ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_TIMEOUT].seen_ok) {
         out->brake_cmd_event = true;

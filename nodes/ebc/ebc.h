@@ -108,8 +108,7 @@ typedef struct {
     double fault_recover_ms; /* healthy this long (and lever released) to clear a fault */
     double startup_grace_ms; /* an input not seen yet is not a fault before this */
     /* [ebc] event-triggered command */
-    double event_delta_pct;  /* lever change that sends EBC_BrakeCmd at once */
-    double event_min_gap_ms; /* at most one event frame per this interval */
+    double event_delta_pct; /* lever change that sends EBC_BrakeCmd at once */
     /* [ebc] single-motor baseline (Fig. 5) */
     bool single_motor_baseline;      /* regen through the rear motor, front generator off */
     double rear_regen_torque_max_Nm; /* rear regen request ceiling */

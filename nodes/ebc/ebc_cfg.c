@@ -66,7 +66,6 @@ const param_def_t ebc_param_defs[] = {
         "healthy time (lever released) to clear a fault, ms"),
     ROW(startup_grace_ms, 1000.0, 0.0, 60000.0, false, false, "an input not seen yet is no fault before, ms"),
     ROW(event_delta_pct, 1.0, 0.0, 100.0, true, false, "lever change that sends EBC_BrakeCmd at once, %"),
-    ROW(event_min_gap_ms, 5.0, 0.0, 100.0, false, false, "minimum gap between event frames, ms"),
     { "ebc", "single_motor_baseline", PARAM_BOOL, offsetof(ebc_cfg_t, single_motor_baseline), 0.0, 0.0, 1.0,
       false, false, "regen through the rear motor, front generator off (Fig. 5)" },
     ROW(rear_regen_torque_max_Nm, 200.0, 0.0, 400.0, true, false,
