@@ -84,7 +84,7 @@ mkdir -p "$out" || exit 2
 base=$out/$name.$mode
 log=$base.log
 : >"$log"
-rm -f "$base.csv" "$base.json" "$base.bms.state" "$base.bms.state.prev" # a run starts from no saved SOC
+rm -f "$base.csv" "$base.json" "$base.bms.state"{,.prev,.journal} # a run starts from no saved SOC
 
 pids=()
 names=()
