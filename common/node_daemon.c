@@ -531,6 +531,8 @@ static void step_tick(node_daemon_t *d, uint32_t tick, uint32_t period_ms)
     if (desc->on_tick != NULL)
         desc->on_tick(desc->ctx, d->last_now_us, &d->tx);
     d->tx.batching = 0;
+    if (d->secoc != NULL) /* burst logging on model time, as the profile's checks run on it */
+        node_secoc_poll(d->secoc, d->last_now_us);
     if (encode_ack(d, tick, &d->ack_frame) < 0 || d->tx.n_batch == NODE_TX_BATCH_MAX) {
         (void)node_tx_flush(&d->tx);
         send_ack(d, tick);
@@ -1293,7 +1295,7 @@ int node_daemon_run(node_daemon_t *d)
         if (supervise_now(d, r)) {
             uint64_t now_us = d->rt_fresh ? d->rt_now_us : clock_us(CLOCK_MONOTONIC);
 
-            if (d->secoc != NULL)
+            if (d->secoc != NULL && !d->lockstep) /* lockstep: once a step, on model time */
                 node_secoc_poll(d->secoc, now_us);
             d->rt_syscalls += d->rt_fresh ? 0 : 1;
             if (bus_sup_poll(&sup, socks, n_socks, now_us) == BUS_SUP_EXIT) {

@@ -30,6 +30,8 @@ static void master_step(node_daemon_t *d)
             synced = true;
         }
     (void)node_tx_flush(&d->tx);
+    if (d->secoc != NULL) /* burst logging on model time, as the profile's checks run on it */
+        node_secoc_poll(d->secoc, d->last_now_us);
     if (synced) /* our own Sync moves the [fault] entries' model time on */
         node_daemon_faults_own(d, &d->master_sync);
     d->tx.batching = 0;

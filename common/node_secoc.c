@@ -47,36 +47,51 @@ void node_secoc_close(node_secoc_t *ns)
 {
     const secoc_link_counters_t *c = &ns->link.cnt;
 
-    log_info("security: %" PRIu32 " frames signed, %" PRIu32 " authentic, refused: %" PRIu32 " MAC, %" PRIu32
-             " replayed, %" PRIu32 " unsynchronised, %" PRIu32 " out of window, %" PRIu32 " layout, %" PRIu32
-             " classical; syncs %" PRIu32 " taken, %" PRIu32 " refused (%" PRIu32 " other key id)",
-             c->signed_frames, c->rx[SECOC_RX_OK], c->rx[SECOC_RX_BAD_MAC], c->rx[SECOC_RX_REPLAY],
-             c->rx[SECOC_RX_NOT_SYNCED], c->rx[SECOC_RX_FV_RANGE], c->rx[SECOC_RX_BAD_LAYOUT], c->downgraded,
-             c->sync_ok, c->sync_refused, c->sync_key_id);
+    log_info("security: %s: %" PRIu32 " frames signed, %" PRIu32 " authentic, refused: %" PRIu32
+             " MAC, %" PRIu32 " replayed, %" PRIu32 " unsynchronised, %" PRIu32 " out of window, %" PRIu32
+             " layout, %" PRIu32 " classical; syncs %" PRIu32 " taken, %" PRIu32 " refused (%" PRIu32
+             " other key id)",
+             ns->link.node, c->signed_frames, c->rx[SECOC_RX_OK], c->rx[SECOC_RX_BAD_MAC],
+             c->rx[SECOC_RX_REPLAY], c->rx[SECOC_RX_NOT_SYNCED], c->rx[SECOC_RX_FV_RANGE],
+             c->rx[SECOC_RX_BAD_LAYOUT], c->downgraded, c->sync_ok, c->sync_refused, c->sync_key_id);
     secoc_link_free(&ns->link);
+}
+
+size_t node_secoc_sign(node_secoc_t *ns, const struct can_frame *f, size_t n, uint64_t now_us,
+                       struct canfd_frame *out, bool *synced)
+{
+    size_t k = 0;
+    int r = secoc_link_sync(&ns->link, now_us, &out[0]);
+
+    *synced = r == 1;
+    if (r == 1)
+        k++;
+    else if (r < 0)
+        log_warn("security: no sync sent: %s", strerror(-r));
+    for (size_t i = 0; i < n; i++)
+        if (secoc_link_protect(&ns->link, &f[i], &out[k]) == 0)
+            k++; /* a frame that cannot be signed is not sent (counted in sign_failed) */
+    return k;
 }
 
 int node_secoc_send_many(node_secoc_t *ns, can_sock_t *s, const struct can_frame *f, size_t n,
                          uint64_t now_us)
 {
-    struct canfd_frame out[CAN_SOCK_BATCH_MAX];
-    size_t k = 0;
+    struct canfd_frame out[1 + CAN_SOCK_BATCH_MAX];
+    bool sync;
+    size_t k, synced;
     int r;
 
-    r = secoc_link_sync(&ns->link, now_us, &out[0]);
-    if (r == 1)
-        (void)can_sock_send_fd_many(s, out, 1); /* lost: the next one is a cycle away */
-    else if (r < 0)
-        log_warn("security: no sync sent: %s", strerror(-r));
     if (n > CAN_SOCK_BATCH_MAX)
         n = CAN_SOCK_BATCH_MAX;
-    for (size_t i = 0; i < n; i++)
-        if (secoc_link_protect(&ns->link, &f[i], &out[k]) == 0)
-            k++; /* a frame that cannot be signed is not sent (counted in sign_failed) */
-    if (k == 0)
+    k = node_secoc_sign(ns, f, n, now_us, out, &sync);
+    synced = sync ? 1 : 0;
+    if (synced) /* the sync alone: lost, the next one is a cycle away */
+        (void)can_sock_send_fd_many(s, out, 1);
+    if (k == synced)
         return n > 0 ? -EIO : 0;
-    r = can_sock_send_fd_many(s, out, k);
-    return r < 0 ? r : (r == (int)k ? (int)n : r);
+    r = can_sock_send_fd_many(s, out + synced, k - synced);
+    return r < 0 ? r : (r == (int)(k - synced) ? (int)n : r);
 }
 
 int node_secoc_rx(node_secoc_t *ns, const can_rx_t *rx, uint64_t now_us, struct can_frame *out)

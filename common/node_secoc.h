@@ -16,6 +16,7 @@
 #ifndef ECBS_NODE_SECOC_H
 #define ECBS_NODE_SECOC_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -43,6 +44,16 @@ int node_secoc_open(node_secoc_t *ns, const bus_cfg_t *cfg, const char *node, ch
 
 /* node_secoc_close() - log the counters, release the key. */
 void node_secoc_close(node_secoc_t *ns);
+
+/*
+ * node_secoc_sign() - what @n classical frames become on the bus at @now_us,
+ * into @out (room for @n + 1): the node's sync first when one is due
+ * (*@synced then true), then each frame (a secured one signed as CAN FD, any
+ * other unchanged); a frame that cannot be signed is left out. Return: how
+ * many frames @out holds. ecbs-sim's bus takes them as they are.
+ */
+size_t node_secoc_sign(node_secoc_t *ns, const struct can_frame *f, size_t n, uint64_t now_us,
+                       struct canfd_frame *out, bool *synced);
 
 /*
  * node_secoc_send_many() - send @n classical frames through @s as the

@@ -21,3 +21,7 @@ TEST_STEPS += runner-contract integration
 # The stand-in for systemd's NOTIFY_SOCKET that test_systemd_notify.sh listens with.
 $(eval $(call program,ecbs-notify-listen,tests/integration/notify_listen.c))
 CHECK_SRCS += tests/integration/notify_listen.c
+
+# The attacker of test_secoc_attack.sh: forged, replayed and re-freshened frames on a secured bus.
+$(eval $(call program,ecbs-secoc-attack,tests/integration/secoc_attack.c tools/decode/candump_line.c))
+CHECK_SRCS += tests/integration/secoc_attack.c

@@ -19,18 +19,40 @@ int membus_add_port(membus_t *b, const membus_port_t *port)
     return b->nports++;
 }
 
-int membus_send(membus_t *b, int sender, const struct can_frame *f)
+/* The next free queue slot for @sender, or -1 (full: counted). */
+static long take_slot(membus_t *b, int sender)
 {
     if (b->count == MEMBUS_QUEUE) {
         b->dropped++;
-        return -ENOBUFS;
+        return -1;
     }
     size_t tail = (b->head + b->count) % MEMBUS_QUEUE;
 
-    b->q[tail].f = *f;
     b->q[tail].sender = sender;
     b->count++;
     b->sent++;
+    return (long)tail;
+}
+
+int membus_send(membus_t *b, int sender, const struct can_frame *f)
+{
+    long t = take_slot(b, sender);
+
+    if (t < 0)
+        return -ENOBUFS;
+    b->q[t].f = *f;
+    b->q[t].is_fd = false;
+    return 0;
+}
+
+int membus_send_fd(membus_t *b, int sender, const struct canfd_frame *f)
+{
+    long t = take_slot(b, sender);
+
+    if (t < 0)
+        return -ENOBUFS;
+    b->q[t].fd = *f;
+    b->q[t].is_fd = true;
     return 0;
 }
 
@@ -66,7 +88,31 @@ static uint64_t deliver(membus_t *b, const struct can_frame *f, int sender, uint
             continue;
         port->received++;
         delivered++;
-        port->deliver(port->ctx, f);
+        if (port->deliver_fd != NULL) {
+            struct canfd_frame c = { .can_id = f->can_id, .len = f->len };
+
+            memcpy(c.data, f->data, sizeof(f->data));
+            port->deliver_fd(port->ctx, &c, false);
+        } else
+            port->deliver(port->ctx, f);
+    }
+    return delivered;
+}
+
+/* A CAN FD frame to every port that takes FD frames but @sender, through their filters. */
+static uint64_t deliver_fd(membus_t *b, const struct canfd_frame *f, int sender)
+{
+    uint64_t delivered = 0;
+
+    for (int p = 0; p < b->nports; p++) {
+        membus_port_t *port = &b->ports[p];
+
+        if (p == sender || port->deliver_fd == NULL ||
+            !membus_filter_match(port->filters, port->n_filters, f->can_id))
+            continue;
+        port->received++;
+        delivered++;
+        port->deliver_fd(port->ctx, f, true);
     }
     return delivered;
 }
@@ -77,6 +123,15 @@ uint64_t membus_run(membus_t *b)
     uint64_t delivered = 0;
 
     while (b->count > 0) {
+        if (b->q[b->head].is_fd) {
+            struct canfd_frame fd = b->q[b->head].fd;
+            int fd_sender = b->q[b->head].sender;
+
+            b->head = (b->head + 1) % MEMBUS_QUEUE;
+            b->count--;
+            delivered += deliver_fd(b, &fd, fd_sender);
+            continue;
+        }
         struct can_frame f = b->q[b->head].f;
         int sender = b->q[b->head].sender;
 

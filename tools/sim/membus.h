@@ -7,10 +7,18 @@
  * CAN_RAW_RECV_OWN_MSGS), filtered by the port's CAN_RAW_FILTER-style list.
  * A frame sent while frames are being delivered goes to the end of the queue,
  * as a frame written to vcan from a receive handler would.
+ *
+ * CAN FD frames (the security profile's, docs/SECURITY.md) travel the same
+ * queue: a port with deliver_fd gets every frame as it is on the bus (its
+ * node checks the secured ones itself); a port with only deliver gets the
+ * classical frames and never an FD one, as a raw socket without
+ * CAN_RAW_FD_FRAMES. The fault model (membus_set_faults) acts on the
+ * classical frames only.
  */
 #ifndef ECBS_SIM_MEMBUS_H
 #define ECBS_SIM_MEMBUS_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -26,6 +34,8 @@ typedef struct {
     const struct can_filter *filters; /* NULL: every frame */
     size_t n_filters;
     void (*deliver)(void *ctx, const struct can_frame *f);
+    /* optional, instead of deliver: every frame; @fd: it is a CAN FD frame */
+    void (*deliver_fd)(void *ctx, const struct canfd_frame *f, bool fd);
     void *ctx;
     uint64_t received;
 } membus_port_t;
@@ -34,8 +44,12 @@ typedef struct {
     membus_port_t ports[MEMBUS_MAX_PORTS];
     int nports;
     struct {
-        struct can_frame f;
+        union {
+            struct can_frame f;
+            struct canfd_frame fd; /* when is_fd */
+        };
         int sender;
+        bool is_fd;
     } q[MEMBUS_QUEUE];
     size_t head, count;
     uint64_t sent, dropped;
@@ -49,6 +63,9 @@ int membus_add_port(membus_t *b, const membus_port_t *port);
 
 /* membus_send() - queue a frame from port @sender. Return: 0, or -ENOBUFS (counted in dropped). */
 int membus_send(membus_t *b, int sender, const struct can_frame *f);
+
+/* membus_send_fd() - queue a CAN FD frame (len up to 64); as membus_send(). */
+int membus_send_fd(membus_t *b, int sender, const struct canfd_frame *f);
 
 /* membus_filter_match() - the CAN_RAW_FILTER rule: any (id & mask) == (can_id & mask); no filters: match. */
 int membus_filter_match(const struct can_filter *filters, size_t n, canid_t id);

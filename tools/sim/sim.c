@@ -9,6 +9,11 @@
  * plant runs through plant_run.c as ecbs-plant does. Frames are the same
  * encoded bytes, delivered in the same order as on vcan, so the trace of a
  * scenario is byte-identical to the lockstep run on the bus.
+ *
+ * With [bus] security = secoc every program carries the security profile its
+ * daemon carries (sim_secoc.h): the same key and freshness files, its frames
+ * signed into CAN FD frames at the same model time, every received frame
+ * checked by the same link code. The bus then carries the frames vcan does.
  */
 #include <errno.h>
 #include <libgen.h>
@@ -20,6 +25,7 @@
 #include "fault_plan.h"
 #include "log.h"
 #include "membus.h"
+#include "node_filters.h"
 #include "node_daemon.h"
 #include "nodes/bms/bms_node.h"
 #include "nodes/ebc/ebc.h"
@@ -30,6 +36,7 @@
 #include "nodes/plant/plant_run.h"
 #include "nodes/plant/plant_setup.h"
 #include "params.h"
+#include "sim_secoc.h"
 #include "vehicle.h"
 
 typedef plant_opts_t sim_opts_t;
@@ -41,6 +48,7 @@ typedef struct {
     node_daemon_t d;
     membus_t *bus;
     int port;
+    node_secoc_t *secoc;                /* [bus] security = secoc: its profile, else NULL */
     char *argv[4 + 2 * PLANT_SETS_MAX]; /* the daemon's command line (node_daemon keeps pointers into it) */
     int argc;
 } sim_node_t;
@@ -52,13 +60,20 @@ typedef struct {
     plant_run_t run;
     fault_plan_t plan; /* the scenario file's [fault] sections */
     fault_bus_t faults;
-    FILE *candump; /* --candump / ECBS_SIM_CANDUMP: every frame as a candump -L line, or NULL */
+    FILE *candump;             /* --candump / ECBS_SIM_CANDUMP: every frame as a candump -L line, or NULL */
+    bus_cfg_t bus_cfg;         /* the [bus] section: only security and its keys matter here */
+    node_secoc_t secoc[4];     /* the profile of EBC, GEN, BMS, PLANT when on */
+    node_secoc_t *plant_secoc; /* &secoc[3] when on, else NULL */
+    uint64_t plant_now_us;     /* the plant's model time of its last tick: what it signs and checks with */
+    struct can_filter plant_filt[NODE_DAEMON_MAX_FILTERS];
 } sim_t;
 
 static int bus_send(void *io, const struct can_frame *f)
 {
     sim_node_t *n = io;
 
+    if (n->secoc != NULL) /* at the model time the daemon signs with in lockstep */
+        return sim_secoc_send(n->secoc, n->bus, n->port, f, 1, n->d.last_now_us);
     return membus_send(n->bus, n->port, f);
 }
 
@@ -74,12 +89,36 @@ static void plant_deliver(void *ctx, const struct can_frame *f)
     plant_run_rx(&((sim_t *)ctx)->run, f);
 }
 
-/* The listening port behind ECBS_SIM_CANDUMP: "(t) sim ID#DATA" at the plant's time. */
-static void candump_deliver(void *ctx, const struct can_frame *f)
+/* Security on: a frame as it is on the bus, checked by the receiver's profile first. */
+static void node_deliver_fd(void *ctx, const struct canfd_frame *f, bool fd)
+{
+    sim_node_t *n = ctx;
+    struct can_frame c;
+
+    if (sim_secoc_rx(n->secoc, f, fd, n->d.last_now_us, &c))
+        (void)node_daemon_frame(&n->d, &c, 0);
+}
+
+static void plant_deliver_fd(void *ctx, const struct canfd_frame *f, bool fd)
+{
+    sim_t *s = ctx;
+    struct can_frame c;
+
+    if (sim_secoc_rx(s->plant_secoc, f, fd, s->plant_now_us, &c))
+        plant_run_rx(&s->run, &c);
+}
+
+/*
+ * The listening port behind ECBS_SIM_CANDUMP: "(t) sim ID#DATA" at the
+ * plant's time; a CAN FD frame "ID##FDATA", F its flags (candump -L's form).
+ */
+static void candump_deliver(void *ctx, const struct canfd_frame *f, bool fd)
 {
     const sim_t *s = ctx;
 
     fprintf(s->candump, "(%.6f) sim %03X#", s->run.plant.t_s, (unsigned)(f->can_id & CAN_SFF_MASK));
+    if (fd)
+        fprintf(s->candump, "#%X", (unsigned)(f->flags & 0x0F));
     for (unsigned i = 0; i < f->len; i++)
         fprintf(s->candump, "%02X", f->data[i]);
     fputc('\n', s->candump);
@@ -191,12 +230,31 @@ static int setup_node(sim_t *s, int i, const char *name, const node_desc_t *desc
     n->d.tx.send_many = NULL; /* frame by frame, in order: the bus order is the same */
     n->d.tx.io = n;
     membus_port_t port = { .name = name, .filters = NULL, .n_filters = 0, .deliver = node_deliver, .ctx = n };
+    if (s->bus_cfg.security == BUS_SECURITY_SECOC) {
+        n->secoc = &s->secoc[i];
+        if (node_secoc_open(n->secoc, &s->bus_cfg, name, err, sizeof(err)) != 0) {
+            n->secoc = NULL;
+            log_error("%s: %s", name, err);
+            return 2;
+        }
+        n->d.secoc = n->secoc; /* the shell's lockstep step polls it (burst logging) as in the daemon */
+        port.deliver_fd = node_deliver_fd;
+    }
     /* The daemon's kernel filter: its own list plus the sync (and the Ack it steps after). */
     static struct can_filter filt[3][NODE_DAEMON_MAX_FILTERS];
     size_t nmax = NODE_DAEMON_MAX_FILTERS - 1 - NODE_DAEMON_MAX_AFTER;
     size_t nf = desc->n_filters < nmax ? desc->n_filters : nmax;
 
     memcpy(filt[i], desc->filters, nf * sizeof(struct can_filter));
+    if (n->secoc != NULL) { /* the senders' syncs, as the daemon's socket takes them */
+        int k = sim_secoc_add_sync_filters(filt[i], nf, nmax);
+
+        if (k < 0) {
+            log_error("%s: too many receive filters with the security profile's syncs", name);
+            return 2;
+        }
+        nf = (size_t)k;
+    }
     filt[i][nf].can_id = desc->sync_id;
     filt[i][nf++].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
     for (int k = 0; k < NODE_DAEMON_MAX_AFTER && desc->step_after[k] != 0; k++) {
@@ -209,11 +267,41 @@ static int setup_node(sim_t *s, int i, const char *name, const node_desc_t *desc
     return n->port < 0 ? 2 : 0;
 }
 
+/*
+ * Security on: the plant's profile (PLANT's key and freshness files), its
+ * port taking every frame as it is on the bus through the receive filter
+ * ecbs-plant --lockstep has (its receiver list and the syncs). No [fault]
+ * entries with it: the fault model acts on classical frames after the check,
+ * which the shared fault bus cannot do per receiver.
+ */
+static int setup_plant_secoc(sim_t *s, membus_port_t *pport)
+{
+    char err[512];
+    int n = node_filters_from_rx(ecbs_plant_rx_ids, ECBS_PLANT_RX_COUNT, true, s->plant_filt,
+                                 NODE_DAEMON_MAX_FILTERS);
+
+    if (n >= 0)
+        n = sim_secoc_add_sync_filters(s->plant_filt, (size_t)n, NODE_DAEMON_MAX_FILTERS);
+    if (n < 0) {
+        log_error("PLANT: too many receive filters with the security profile's syncs");
+        return 2;
+    }
+    if (node_secoc_open(&s->secoc[3], &s->bus_cfg, "PLANT", err, sizeof(err)) != 0) {
+        log_error("PLANT: %s", err);
+        return 2;
+    }
+    s->plant_secoc = &s->secoc[3];
+    pport->filters = s->plant_filt;
+    pport->n_filters = (size_t)n;
+    pport->deliver_fd = plant_deliver_fd;
+    return 0;
+}
+
 /* Every --set must name a parameter of some program. */
 static int check_sets(const sim_t *s, const sim_opts_t *o)
 {
     for (int i = 0; i < o->nsets; i++) {
-        int found = plant_conf_has(o->sets[i]);
+        int found = plant_conf_has(o->sets[i]) || bus_param_owns(o->sets[i]);
 
         for (int k = 0; k < 3 && !found; k++)
             found = node_has_param(s->nodes[k].desc, o->sets[i]);
@@ -290,6 +378,10 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    if (sim_secoc_config(&s.bus_cfg, o.config, o.sets, o.nsets, err, sizeof(err)) != 0) {
+        log_error("%s", err);
+        return 2;
+    }
     membus_init(&s.bus);
     if ((r = setup_node(&s, 0, "EBC", ebc_node_desc(), &o)) != 0 ||
         (r = setup_node(&s, 1, "GEN", gen_node_desc(), &o)) != 0 ||
@@ -297,13 +389,16 @@ int main(int argc, char **argv)
         return r;
     membus_port_t pport = { .name = "PLANT", .deliver = plant_deliver, .ctx = &s };
 
+    if (s.bus_cfg.security == BUS_SECURITY_SECOC && (r = setup_plant_secoc(&s, &pport)) != 0)
+        return r;
+
     s.plant_port = membus_add_port(&s.bus, &pport);
     if (candump_path == NULL)
         candump_path = getenv("ECBS_SIM_CANDUMP");
 
     if (candump_path != NULL && candump_path[0] != '\0') {
         /* A port that only listens: it sends nothing, so the other ports' traffic is unchanged. */
-        membus_port_t tap = { .name = "candump", .deliver = candump_deliver, .ctx = &s };
+        membus_port_t tap = { .name = "candump", .deliver_fd = candump_deliver, .ctx = &s };
 
         s.candump = fopen(candump_path, "w");
         if (s.candump == NULL || membus_add_port(&s.bus, &tap) < 0) {
@@ -314,6 +409,11 @@ int main(int argc, char **argv)
     /* after every port (the candump tap too): each becomes the fault bus's receiver of its name */
     if ((r = setup_faults(&s, o.config)) != 0)
         return r;
+    if (s.plant_secoc != NULL && s.plan.n > 0) {
+        log_error("%s: [bus] security = secoc with [fault] entries: ecbs-sim does not model both at once",
+                  o.config);
+        return 2;
+    }
 
     plant_scenario_name(o.name, o.config, name, sizeof(name));
     FILE *trace;
@@ -332,9 +432,16 @@ int main(int argc, char **argv)
         struct can_frame frames[PLANT_RUN_FRAMES_MAX];
         int n = plant_run_tick(&s.run, 0, frames);
 
-        for (int i = 0; i < n; i++)
-            membus_send(&s.bus, s.plant_port, &frames[i]);
+        if (s.plant_secoc != NULL) {
+            s.plant_now_us = (uint64_t)s.run.tick * s.run.tick_us; /* as the daemon's master signs */
+            (void)sim_secoc_send(s.plant_secoc, &s.bus, s.plant_port, frames, (size_t)n, s.plant_now_us);
+        } else {
+            for (int i = 0; i < n; i++)
+                membus_send(&s.bus, s.plant_port, &frames[i]);
+        }
         membus_run(&s.bus);
+        if (s.plant_secoc != NULL) /* once a tick, as the master's step does (the nodes' shells do theirs) */
+            node_secoc_poll(s.plant_secoc, s.plant_now_us);
         if (!plant_run_acked(&s.run)) {
             char missing[64];
 
@@ -366,6 +473,9 @@ int main(int argc, char **argv)
     for (int k = 0; k < 3; k++)
         if (s.nodes[k].desc->on_stop)
             s.nodes[k].desc->on_stop(s.nodes[k].desc->ctx, &s.nodes[k].d.tx);
+    if (s.plant_secoc != NULL)
+        for (int k = 0; k < 4; k++)
+            node_secoc_close(&s.secoc[k]); /* each program's counters, as its daemon logs them at exit */
     if (status == 0) {
         if ((r = recorder_report(&s.run.rec.sum, stdout, o.summary_path)) != 0) {
             log_error("%s: %s", o.summary_path, strerror(-r));
