@@ -2,9 +2,13 @@
 # test_secoc.sh - the security profile ([bus] security = secoc) on vcan.
 #
 # Cases: (1) stop20 in lockstep with every program secured completes and its
-# trace is byte-identical to ecbs-sim's (the profile changes nothing a node
-# computes); on the bus every secured message is a CAN FD frame of its
-# profile length (none in the classical format), each node sent its sync.
+# trace is byte-identical to ecbs-sim's with the profile on (same keys, a
+# fresh freshness file each: both on trip 1), and to the unsecured
+# ecbs-sim's (the profile changes nothing a node computes); every frame the
+# EBC, GEN and BMS sent on vcan (their Acks aside) is byte for byte the
+# frame they sent on ecbs-sim's bus, freshness and MAC included; on the bus
+# every secured message is a CAN FD frame of its profile length (none in the
+# classical format), each node sent its sync.
 # (2) A second run (every program restarted: a new trip) also equals
 # ecbs-sim; then the generator, started alone on trip 3, is given every
 # frame recorded on the first run (canplayer): none is accepted (its exit
@@ -26,23 +30,51 @@ mkdir -p "$tmp/keys" "$tmp/fv"
 "$BIN/ecbs-keygen" --id 3 "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || fail "ecbs-keygen"
 sec=(--set bus.security=secoc --set bus.key_id=3 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
 
-"$BIN/ecbs-sim" -q -c tools/scenarios/stop20.ini -t "$tmp/sim.csv" -j "$tmp/sim.json" >/dev/null 2>&1 ||
-    fail "ecbs-sim stop20"
+"$BIN/ecbs-sim" -q -c tools/scenarios/stop20.ini -t "$tmp/plain.csv" >/dev/null 2>&1 || fail "ecbs-sim stop20"
+mkdir -p "$tmp/fv-sim"
+"$BIN/ecbs-sim" -q -c tools/scenarios/stop20.ini "${sec[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
+    -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" ||
+    fail "secured ecbs-sim stop20: $(cat "$tmp/sim.err")"
+cmp -s "$tmp/sim.csv" "$tmp/plain.csv" || fail "secured ecbs-sim's trace differs from the unsecured one"
+echo "ok: secured ecbs-sim stop20: trace equal to the unsecured ecbs-sim's, $(grep -c '##' "$tmp/sim.log") CAN FD frames on its bus"
+
+# candump_stop FILE: wait until FILE stops growing (candump has read the queue), then stop candump
+candump_stop() {
+    local size=-1 i
+    for ((i = 0; i < 50; i++)); do
+        [[ $(stat -c %s "$1") -eq $size ]] && break
+        size=$(stat -c %s "$1")
+        sleep 0.2
+    done
+    kill -INT "$cd_pid"
+    wait "$cd_pid" 2>/dev/null
+    cd_pid=
+}
 
 # (1) and (2): two secured lockstep runs, the first one recorded
 for run in 1 2; do
-    candump -L "$IF" >"$tmp/dump$run.log" 2>/dev/null &
+    candump -L -r 4194304 "$IF" >"$tmp/dump$run.log" 2>/dev/null &
     cd_pid=$!
     sleep 0.3
     tools/demo/run-scenario.sh "${sec[@]}" stop20 "$tmp/run$run" || fail "secured stop20 run $run did not complete"
-    sleep 0.3
-    kill "$cd_pid"
-    wait "$cd_pid" 2>/dev/null
-    cd_pid=
+    candump_stop "$tmp/dump$run.log"
     cmp -s "$tmp/run$run/stop20.lockstep-vcan.csv" "$tmp/sim.csv" ||
-        fail "run $run: the secured lockstep trace differs from ecbs-sim's"
-    echo "ok: run $run: secured lockstep stop20 ($(($(wc -l <"$tmp/sim.csv") - 1)) ticks) byte-identical to ecbs-sim"
+        fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
+    echo "ok: run $run: secured lockstep stop20 ($(($(wc -l <"$tmp/sim.csv") - 1)) ticks) byte-identical to the secured ecbs-sim's"
 done
+
+# Run 1 and the secured ecbs-sim are both trip 1 of the same keys: the nodes' frames are the same bytes.
+node_ids=$(awk '$1 == "BO_" && $NF ~ /^(EBC|GEN|BMS)$/ && $3 !~ /_Ack:$/ { printf "%s%03X", sep, $2; sep = "|" }' dbc/ecbs.dbc)
+sync_ids=$(sed -n 's/^ *{"\(EBC\|GEN\|BMS\)", 0x\([0-9A-F]*\)u},.*/\2/p' build/gen/ecbs_secoc.c | tr '\n' '|')
+[[ -n $node_ids && -n $sync_ids ]] || fail "no node messages or syncs found in the DBC and build/gen/ecbs_secoc.c"
+for f in dump1 sim; do
+    grep -E " (${sync_ids}${node_ids})##?[0-9A-F]" "$tmp/$f.log" | cut -d' ' -f3 >"$tmp/$f.nodes"
+done
+# (the daemons' frames at SIGTERM come after the run: ecbs-sim's bus has stopped by then)
+n=$(wc -l <"$tmp/sim.nodes")
+head -n "$n" "$tmp/dump1.nodes" | cmp -s - "$tmp/sim.nodes" ||
+    fail "the nodes' frames on vcan differ from those on ecbs-sim's bus: $(head -n "$n" "$tmp/dump1.nodes" | diff - "$tmp/sim.nodes" | head -4)"
+echo "ok: the $n frames of EBC, GEN and BMS (${sync_ids}${node_ids}) on vcan equal ecbs-sim's byte for byte, MACs included ($(($(wc -l <"$tmp/dump1.nodes") - n)) more at their stop)"
 grep -q "trip = 2" "$tmp/fv/EBC.fv" || fail "EBC's freshness file after two starts: $(cat "$tmp/fv/EBC.fv")"
 grep -q "peer EBC = 2" "$tmp/fv/GEN.fv" || fail "GEN did not persist the EBC's trip 2: $(cat "$tmp/fv/GEN.fv")"
 
