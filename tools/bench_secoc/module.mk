@@ -6,3 +6,9 @@ $(eval $(call bench,bench_secoc,tools/bench_secoc/bench_secoc.c))
 bench-secoc-lockstep: all | bench-suite
 	@tools/bench_secoc/bench_lockstep.sh
 bench: bench-secoc-lockstep
+# The real-time lever -> command latency with the profile off and on (two vcan runs), after the real-time bench.
+.PHONY: bench-secoc-realtime
+bench-secoc-realtime: all | bench-realtime bench-secoc-lockstep
+	@echo "== tools/bench_secoc/bench_realtime_secoc.sh"
+	@ECBS_BIN=$(BIN) ECBS_BENCH_OUT=$(BUILD)/bench tools/bench_secoc/bench_realtime_secoc.sh
+bench: bench-secoc-realtime

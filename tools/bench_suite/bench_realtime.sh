@@ -34,6 +34,8 @@
 #                           events=90 gives the 10-minute run
 #   ECBS_BENCH_RT_LOAD      none, or build: a `nice -n 19 make -j1` of this tree looping
 #                           on the host during the vcan run [none]
+#   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
+#                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
 #   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [3]
 #   ECBS_BENCH_SIM_CONFIG   scenario for the sim speed [tools/scenarios/urban.ini]
 set -uo pipefail
@@ -45,6 +47,7 @@ OUT=${ECBS_BENCH_OUT:-build/bench}
 RT_CONFIG=${ECBS_BENCH_RT_CONFIG:-tools/scenarios/urban-physical.ini}
 RT_SET=${ECBS_BENCH_RT_SET-events=4 v0_kmh=20 spacing_m=20 dwell_s=0.5}
 RT_LOAD=${ECBS_BENCH_RT_LOAD:-none}
+RT_SECURITY=${ECBS_BENCH_RT_SECURITY:-off}
 SIM_RUNS=${ECBS_BENCH_SIM_RUNS:-3}
 SIM_CONFIG=${ECBS_BENCH_SIM_CONFIG:-tools/scenarios/urban.ini}
 PING_ID=0x600 # unused by the DBC; the echo answers on 0x601
@@ -87,23 +90,29 @@ vcan_part() {
     fi
     trap 'stop_all; [[ -n $tmp ]] && rm -rf "$tmp"' EXIT
     mkdir -p "$dir/logs" || fail "cannot make $dir/logs"
+    local sec=()
+    if [[ $RT_SECURITY == secoc ]]; then
+        mkdir -p "$tmp/keys" "$tmp/fv" || fail "cannot make the key directory"
+        "$BIN/ecbs-keygen" --id 1 "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || fail "ecbs-keygen"
+        sec=(--set bus.security=secoc --set bus.key_id=1 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
+    fi
 
     candump -L "$IF" >"$tmp/bus.log" 2>"$dir/logs/candump.err" &
     bg_pid[candump]=$!
     "$BIN/ecbs-bustest" echo -i "$IF" -n 0 --id "$PING_ID" --timeout-ms 60000 -q >"$dir/logs/echo.log" 2>&1 &
     bg_pid[echo]=$!
-    "$BIN/ecbs-ebc" --config "$RT_CONFIG" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
+    "$BIN/ecbs-ebc" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
     bg_pid[ebc]=$!
-    "$BIN/ecbs-gen" --config "$RT_CONFIG" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
+    "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
     bg_pid[gen]=$!
-    "$BIN/ecbs-bms" --config "$RT_CONFIG" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
+    "$BIN/ecbs-bms" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
     bg_pid[bms]=$!
     sleep 1
     n_pings=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 100 }')
     "$BIN/ecbs-bustest" ping -i "$IF" -n "$n_pings" --id "$PING_ID" --gap-us 10000 --timeout-ms 60000 \
         >"$dir/logs/ping.log" 2>&1 &
     bg_pid[ping]=$!
-    "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" -i "$IF" -v \
+    "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" "${sec[@]}" -i "$IF" -v \
         -t "$tmp/realtime.csv" -j "$tmp/realtime.json" -m realtime-vcan >"$dir/logs/plant.log" 2>&1 &
     bg_pid[plant]=$!
 
@@ -163,6 +172,7 @@ for p in ecbs-sim ecbs-plant ecbs-ebc ecbs-gen ecbs-bms ecbs-bustest ecbs-decode
 done
 command -v candump >/dev/null || fail "candump not installed (can-utils: vcan_scripts/setup.sh)"
 [[ $RT_LOAD == none || $RT_LOAD == build ]] || fail "ECBS_BENCH_RT_LOAD='$RT_LOAD': none or build"
+[[ $RT_SECURITY == off || $RT_SECURITY == secoc ]] || fail "ECBS_BENCH_RT_SECURITY='$RT_SECURITY': off or secoc"
 [[ $SIM_RUNS =~ ^[1-9][0-9]*$ ]] || fail "ECBS_BENCH_SIM_RUNS='$SIM_RUNS' is not a positive count"
 mkdir -p "$OUT" || fail "cannot make $OUT"
 work=$OUT/realtime
@@ -204,7 +214,7 @@ if [[ $RT_LOAD == build ]]; then
     load_pid=$!
 fi
 say "on vcan: real time $(basename "$RT_CONFIG") ${RT_SET:+(--set $RT_SET)}, $duration s, candump open, minimal node at 100 Hz"
-ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
+ECBS_BENCH_RT_SECURITY=$RT_SECURITY ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
     vcan_scripts/vcan-run.sh -- tools/bench_suite/bench_realtime.sh --vcan "$work" 2> >(tee "$work/vcan-run.err" >&2)
 rc=$?
 if [[ -n $load_pid ]]; then
@@ -271,8 +281,8 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
 {
     printf '{\n  "host": "%s", "nproc": %s, "loadavg_start": "%s", "loadavg_end": "%s", "vcan": "%s",\n' \
         "$(uname -n)" "$(nproc)" "$load_start" "$load_end" "${vcan_way:-unknown}"
-    printf '  "scenario": "%s", "set": "%s", "simulated_s": %s, "load": "%s", "candump": true,\n' \
-        "$RT_CONFIG" "$RT_SET" "$duration" "$RT_LOAD"
+    printf '  "scenario": "%s", "set": "%s", "simulated_s": %s, "load": "%s", "security": "%s", "candump": true,\n' \
+        "$RT_CONFIG" "$RT_SET" "$duration" "$RT_LOAD" "$RT_SECURITY"
     printf '  "processes": {\n'
     sep=
     for n in echo ebc gen bms plant; do
@@ -303,7 +313,7 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
 } >"$OUT/realtime.json" || fail "cannot write $OUT/realtime.json"
 
 echo
-echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; candump open)"
+echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; security: $RT_SECURITY; candump open)"
 echo "  $(basename "$RT_CONFIG") ${RT_SET}: $duration s simulated"
 row process wakeups/s "vs min" "VmHWM kB" steps overruns "calls/st" "frm out/st"
 for n in echo ebc gen bms plant; do

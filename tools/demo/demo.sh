@@ -17,9 +17,11 @@
 # Run it as `make demo`, or directly: without ECBS_CANIF it re-runs itself
 # under vcan_scripts/vcan-run.sh. ECBS_DEMO_SCENARIOS="stop20 stop40" runs a
 # subset (the checks then cover what ran). ECBS_DEMO_SECURITY=secoc runs the
-# lockstep and real-time runs with the security profile on (docs/SECURITY.md;
-# fresh keys and freshness files under $OUT/secoc/), ecbs-sim without it: the
-# report's byte-for-byte comparison then shows the profile changes nothing. The demo is a list of steps (STEPS
+# lockstep, real-time and ecbs-sim runs with the security profile on
+# (docs/SECURITY.md; fresh keys and freshness files under $OUT/secoc/, the
+# simulator's own freshness files in $OUT/secoc/fv-sim): the report's
+# byte-for-byte comparison then holds between the secured bus and the
+# secured simulator, and the paper's numbers are checked on secured runs. The demo is a list of steps (STEPS
 # below), each a function step_<name> returning 0 or failing with a message;
 # everything started in the background is registered with start_bg and
 # stopped on exit.
@@ -39,6 +41,7 @@ SCENARIOS=${ECBS_DEMO_SCENARIOS:-stop20 stop40 stop60 baseline-stop20 baseline-s
 ID=0x123
 SECURITY=${ECBS_DEMO_SECURITY:-off}
 sec_sets=()
+sim_sets=()
 case $SECURITY in
 off) ;;
 secoc)
@@ -46,6 +49,8 @@ secoc)
     "$BIN/ecbs-keygen" --id 1 "$OUT/secoc/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || exit 2
     sec_sets=(--set bus.security=secoc --set bus.key_id=1 --set "bus.key_dir=$OUT/secoc/keys"
         --set "bus.freshness_dir=$OUT/secoc/fv")
+    sim_sets=("${sec_sets[@]}" --set "bus.freshness_dir=$OUT/secoc/fv-sim")
+    mkdir -p "$OUT/secoc/fv-sim" || exit 2
     ;;
 *)
     echo "demo: ECBS_DEMO_SECURITY='$SECURITY': expected off or secoc" >&2
@@ -196,7 +201,7 @@ step_suite_realtime() {
 step_suite_sim() {
     local s
     for s in $SCENARIOS; do
-        "$BIN/ecbs-sim" -q -c "tools/scenarios/$s.ini" -t "$OUT/$s.sim.csv" -j "$OUT/$s.sim.json" \
+        "$BIN/ecbs-sim" -q -c "tools/scenarios/$s.ini" "${sim_sets[@]}" -t "$OUT/$s.sim.csv" -j "$OUT/$s.sim.json" \
             >/dev/null 2>"$OUT/$s.sim.log" || fail "ecbs-sim $s failed: $(tail -n 3 "$OUT/$s.sim.log")" || return 1
     done
     say "ecbs-sim ran $(wc -w <<<"$SCENARIOS") scenarios"
