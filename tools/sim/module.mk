@@ -25,4 +25,15 @@ sim-asan: $(BIN)/ecbs-sim $(BUILD)/asan/bin/ecbs-sim
 	  cmp $(BUILD)/sim-asan/$$s.plain.csv $(BUILD)/sim-asan/$$s.asan.csv; \
 	  echo "sim-asan: $$s: ASan+UBSan run clean, trace equals the plain build's"; \
 	done
+	@# the security profile: the same keys, both builds on trip 1; their buses carry the same bytes
+	@set -e; d=$(BUILD)/sim-asan/secoc; rm -rf $$d; mkdir -p $$d/keys $$d/fv-plain $$d/fv-asan; \
+	$(BIN)/ecbs-keygen --id 1 $$d/keys/EBC.key $$d/keys/GEN.key $$d/keys/BMS.key $$d/keys/PLANT.key 2>/dev/null; \
+	for b in plain asan; do \
+	  bin=$(BIN); [ $$b = asan ] && bin=$(BUILD)/asan/bin; \
+	  $$bin/ecbs-sim -q -c tools/scenarios/stop20.ini --set bus.security=secoc --set bus.key_dir=$$d/keys \
+	    --set bus.freshness_dir=$$d/fv-$$b -t $$d/$$b.csv --candump $$d/$$b.log >/dev/null 2>$$d/$$b.err || \
+	    { cat $$d/$$b.err; exit 1; }; \
+	done; \
+	cmp $$d/plain.csv $$d/asan.csv; cmp $$d/plain.log $$d/asan.log; cmp $$d/plain.csv $(BUILD)/sim-asan/stop20.plain.csv; \
+	echo "sim-asan: stop20 secured: ASan+UBSan run clean, trace and bus (CAN FD, MACs) equal the plain build's"
 TEST_STEPS += sim-asan
