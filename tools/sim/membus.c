@@ -51,7 +51,7 @@ int membus_send_fd(membus_t *b, int sender, const struct canfd_frame *f)
 
     if (t < 0)
         return -ENOBUFS;
-    b->q[t].fd = *f;
+    b->fdq[t] = *f;
     b->q[t].is_fd = true;
     return 0;
 }
@@ -124,7 +124,7 @@ uint64_t membus_run(membus_t *b)
 
     while (b->count > 0) {
         if (b->q[b->head].is_fd) {
-            struct canfd_frame fd = b->q[b->head].fd;
+            struct canfd_frame fd = b->fdq[b->head];
             int fd_sender = b->q[b->head].sender;
 
             b->head = (b->head + 1) % MEMBUS_QUEUE;

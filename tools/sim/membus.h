@@ -44,13 +44,11 @@ typedef struct {
     membus_port_t ports[MEMBUS_MAX_PORTS];
     int nports;
     struct {
-        union {
-            struct can_frame f;
-            struct canfd_frame fd; /* when is_fd */
-        };
+        struct can_frame f; /* a classical frame (its id also for an FD one) */
         int sender;
-        bool is_fd;
+        bool is_fd; /* the frame is fdq[] at the same index */
     } q[MEMBUS_QUEUE];
+    struct canfd_frame fdq[MEMBUS_QUEUE]; /* beside q[]: classical traffic never touches it */
     size_t head, count;
     uint64_t sent, dropped;
     fault_bus_t *faults; /* NULL: every frame delivered as sent */
