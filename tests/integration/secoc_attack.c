@@ -249,7 +249,10 @@ int main(int argc, char **argv)
         can_rx_t rx;
 
         if (poll(&pfd, 1, 30000) <= 0) {
-            fprintf(stderr, "ecbs-secoc-attack: no PLANT_Sync for 30 s at tick %" PRIu32 "\n", tick);
+            fprintf(stderr,
+                    "ecbs-secoc-attack: no PLANT_Sync for 30 s at tick %" PRIu32 " (the run ended?): %" PRIu32
+                    " of %" PRIu32 " frames sent\n",
+                    tick, sent[0] + sent[1] + sent[2], bursts * o.burst);
             can_sock_close(&s);
             return 1;
         }
@@ -292,8 +295,9 @@ int main(int argc, char **argv)
             f = rep.frames[seen_cmds < rep.n ? seen_cmds : rep.n - 1]; /* the next one, as sent then */
         else
             refresh(&f, m);
-        if (can_sock_send_fd_many(&s, &f, 1) == 1)
-            sent[kind]++;
+        if (can_sock_send_fd_many(&s, &f, 1) != 1)
+            continue; /* not taken (a full queue under load): again at the next wake-up */
+        sent[kind]++;
         since = 0;
         if (++k == o.burst) {
             k = 0;

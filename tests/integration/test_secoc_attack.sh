@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # test_secoc_attack.sh - a device without the key attacks a secured suite on
-# vcan while it runs (lockstep, stop60, [bus] security = secoc).
+# vcan while it runs (lockstep, stop60 with 8 s of cruising before the stop
+# and 8 s standing after it, [bus] security = secoc).
 #
 # Run 1 (trip 1, no attacker) is recorded with candump. Run 2 (trip 2) runs
 # with ecbs-secoc-attack on the bus, paced on PLANT_Sync: three bursts of 8
-# EBC_BrakeCmd frames, one every 10 ticks, the bursts 250 ticks apart:
+# EBC_BrakeCmd frames, one every 10 ticks, the bursts 400 ticks apart (the
+# third during the stop; an attacker that falls behind under load has the
+# standing time to catch up):
 # forged (another torque request, right CRC-8 and counter, random MAC), the
 # frames of run 1 replayed, and genuine frames re-sent with their freshness
 # raised by one and the old MAC. Cases: (1) both traces are byte-identical
@@ -21,6 +24,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 2
 IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
 BIN=${ECBS_BIN:-build/bin}
 S=stop60
+long=(--set scenario.hold_s=8)
 BURSTS=3 BURST=8
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/test_secoc_attack.XXXXXX") || exit 2
 cd_pid= att=
@@ -32,20 +36,22 @@ fail() {
 mkdir -p "$tmp/keys" "$tmp/fv" "$tmp/fv-sim"
 "$BIN/ecbs-keygen" --id 5 "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || fail "ecbs-keygen"
 keys=(--set bus.security=secoc --set bus.key_id=5 --set "bus.key_dir=$tmp/keys")
-"$BIN/ecbs-sim" -q -c "tools/scenarios/$S.ini" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
-    -t "$tmp/sim.csv" >/dev/null 2>"$tmp/sim.err" || fail "secured ecbs-sim $S: $(cat "$tmp/sim.err")"
+"$BIN/ecbs-sim" -q -c "tools/scenarios/$S.ini" "${long[@]}" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
+    -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" || fail "secured ecbs-sim $S: $(cat "$tmp/sim.err")"
 
-# candump_stop FILE: wait until FILE stops growing (candump has read the queue), then stop candump
+# candump_stop FILE LINES: wait until FILE has LINES frames and stops growing (candump reads behind the
+# bus under load), then stop candump; fail if it never has them within 30 s
 candump_stop() {
     local size=-1 i
-    for ((i = 0; i < 50; i++)); do
-        [[ $(stat -c %s "$1") -eq $size ]] && break
+    for ((i = 0; i < 150; i++)); do
+        [[ $(wc -l <"$1") -ge $2 && $(stat -c %s "$1") -eq $size ]] && break
         size=$(stat -c %s "$1")
         sleep 0.2
     done
     kill -INT "$cd_pid"
     wait "$cd_pid" 2>/dev/null
     cd_pid=
+    [[ $(wc -l <"$1") -ge $2 ]] || fail "candump logged $(wc -l <"$1") frames of the $2 the run sent at least (load?)"
 }
 
 for run in 1 2; do
@@ -53,17 +59,18 @@ for run in 1 2; do
     cd_pid=$!
     if [[ $run -eq 2 ]]; then
         "$BIN/ecbs-secoc-attack" -i "$IF" --replay "$tmp/dump1.log" --start 100 --burst $BURST --every 10 \
-            --gap 250 >"$tmp/attack.out" 2>&1 &
+            --gap 400 >"$tmp/attack.out" 2>&1 &
         att=$!
     fi
     sleep 0.5
-    tools/demo/run-scenario.sh "${keys[@]}" --set "bus.freshness_dir=$tmp/fv" "$S" "$tmp/run$run" ||
+    tools/demo/run-scenario.sh "${long[@]}" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv" "$S" "$tmp/run$run" ||
         fail "run $run: secured $S did not complete: $(tail -5 "$tmp/run$run/$S.lockstep-vcan.log")"
     if [[ $run -eq 2 ]]; then
         wait "$att" || fail "the attacker exited $?: $(cat "$tmp/attack.out")"
         att=
     fi
-    candump_stop "$tmp/dump$run.log"
+    # every frame of the secured ecbs-sim's bus, and the attacker's
+    candump_stop "$tmp/dump$run.log" $(($(wc -l <"$tmp/sim.log") + (run - 1) * BURSTS * BURST))
     cmp -s "$tmp/run$run/$S.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
 done
