@@ -54,8 +54,19 @@ candump_stop() {
     [[ $(wc -l <"$1") -ge $2 ]] || fail "candump logged $(wc -l <"$1") frames of the $2 the run sent at least (load?)"
 }
 
+# What the checks read, and only that, is recorded (a full log of the bus loses frames under load): the
+# generator's messages but its Ack, EBC_BrakeCmd, and the EBC's sync (ecbs-decode --key needs it).
+gen_ids=$(awk '$1 == "BO_" && $NF == "GEN" && $3 !~ /_(Heartbeat|Ack):$/ { printf "%s%03X", sep, $2; sep = "|" }' dbc/ecbs.dbc)
+hb_id=$(awk '$1 == "BO_" && $3 == "GEN_Heartbeat:" { printf "%03X", $2 }' dbc/ecbs.dbc)
+cmd_id=$(awk '$1 == "BO_" && $3 == "EBC_BrakeCmd:" { printf "%03X", $2 }' dbc/ecbs.dbc)
+ebc_sync=$(sed -n 's/^ *{"EBC", 0x\([0-9A-F]*\)u},.*/\1/p' build/gen/ecbs_secoc.c)
+[[ -n $gen_ids && -n $hb_id && -n $cmd_id && -n $ebc_sync ]] || fail "ids not found in dbc/ecbs.dbc and build/gen/ecbs_secoc.c"
+rec_ids="$gen_ids|$hb_id|$cmd_id|$ebc_sync"
+filters=$(tr '|' '\n' <<<"$rec_ids" | sed 's/$/:7FF/' | paste -sd, -)
+expect=$(grep -cE " ($rec_ids)##?[0-9A-F]" "$tmp/sim.log")
+
 for run in 1 2; do
-    candump -L -r 4194304 "$IF" >"$tmp/dump$run.log" 2>/dev/null &
+    candump -L -r 4194304 "$IF,$filters" >"$tmp/dump$run.log" 2>/dev/null &
     cd_pid=$!
     if [[ $run -eq 2 ]]; then
         "$BIN/ecbs-secoc-attack" -i "$IF" --replay "$tmp/dump1.log" --start 100 --burst $BURST --every 10 \
@@ -70,7 +81,7 @@ for run in 1 2; do
         att=
     fi
     # every frame of the secured ecbs-sim's bus, and the attacker's
-    candump_stop "$tmp/dump$run.log" $(($(wc -l <"$tmp/sim.log") + (run - 1) * BURSTS * BURST))
+    candump_stop "$tmp/dump$run.log" $((expect + (run - 1) * BURSTS * BURST))
     cmp -s "$tmp/run$run/$S.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
 done
@@ -81,8 +92,6 @@ total=$((forged + replayed + fresher))
 echo "ok: (1) traces of run 1 and of run 2 (under attack) byte-identical to the secured ecbs-sim's ($(($(wc -l <"$tmp/sim.csv") - 1)) ticks)"
 
 # (2) the generator's frames (its DBC messages but the heartbeat and the lockstep Ack), decoded
-gen_ids=$(awk '$1 == "BO_" && $NF == "GEN" && $3 !~ /_(Heartbeat|Ack):$/ { printf "%s%03X", sep, $2; sep = "|" }' dbc/ecbs.dbc)
-[[ -n $gen_ids ]] || fail "no GEN messages in dbc/ecbs.dbc"
 for run in 1 2; do
     grep -E " ($gen_ids)##?[0-9A-F]" "$tmp/dump$run.log" | "$BIN/ecbs-decode" --no-e2e dbc/ecbs.dbc |
         cut -d' ' -f3- >"$tmp/gen$run.txt"
@@ -92,7 +101,6 @@ cmp -s "$tmp/gen1.txt" "$tmp/gen2.txt" || fail "the generator's frames changed u
 echo "ok: (2) the generator's $(wc -l <"$tmp/gen1.txt") frames ($gen_ids) decode the same with and without the attack"
 
 # (3) its heartbeat counts the refused frames
-hb_id=$(awk '$1 == "BO_" && $3 == "GEN_Heartbeat:" { printf "%03X", $2 }' dbc/ecbs.dbc)
 rxerr() { grep " $hb_id#" "$1" | tail -1 | "$BIN/ecbs-decode" --no-e2e dbc/ecbs.dbc | sed -n 's/.*RxErrorCount=\([0-9]*\).*/\1/p'; }
 e1=$(rxerr "$tmp/dump1.log") e2=$(rxerr "$tmp/dump2.log")
 [[ $e1 == 0 ]] || fail "run 1: GEN_Heartbeat RxErrorCount '$e1', expected 0"
@@ -113,7 +121,6 @@ for who in gen plant; do
 done
 
 # (5) the decoder with the key: the attacker's frames refused, every genuine one OK
-cmd_id=$(awk '$1 == "BO_" && $3 == "EBC_BrakeCmd:" { printf "%03X", $2 }' dbc/ecbs.dbc)
 "$BIN/ecbs-decode" --key "$tmp/keys/GEN.key" dbc/ecbs.dbc "$tmp/dump2.log" | grep " $cmd_id \[" >"$tmp/cmd2.txt"
 ok=$(grep -c '\[MAC OK\]' "$tmp/cmd2.txt")
 bad=$(grep -c '\[MAC [A-Z_]*\]' "$tmp/cmd2.txt")
