@@ -111,6 +111,21 @@ wait_gone() {
     ! kill -0 "$1" 2>/dev/null
 }
 
+# candump_done PID FILE LINES: wait until the candump -L log FILE of candump PID has LINES frames
+# and stops growing (candump reads behind the bus under load; 30 s at most), then stop that
+# candump; 1 if FILE never had LINES frames
+candump_done() {
+    local size=-1 i
+    for ((i = 0; i < 150; i++)); do
+        [[ $(wc -l <"$2") -ge $3 && $(stat -c %s "$2") -eq $size ]] && break
+        size=$(stat -c %s "$2")
+        sleep 0.2
+    done
+    kill -INT "$1" 2>/dev/null
+    wait "$1" 2>/dev/null
+    [[ $(wc -l <"$2") -ge $3 ]]
+}
+
 # ---- E2E frames (docs/E2E.md) --------------------------------------------------
 # CRC-8/SAE-J1850: poly 0x1D, init 0xFF, xorout 0xFF, MSB first, no reflection.
 

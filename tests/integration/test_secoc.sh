@@ -16,7 +16,9 @@
 # trip). (3) Missing, world-readable and wrong-id key files: exit 2 with the
 # file named, the key never in the message.
 set -uo pipefail
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 2
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root" || exit 2
+. tests/integration/lib.sh
 IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
 BIN=${ECBS_BIN:-build/bin}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/test_secoc.XXXXXX") || exit 2
@@ -38,18 +40,6 @@ mkdir -p "$tmp/fv-sim"
 cmp -s "$tmp/sim.csv" "$tmp/plain.csv" || fail "secured ecbs-sim's trace differs from the unsecured one"
 echo "ok: secured ecbs-sim stop20: trace equal to the unsecured ecbs-sim's, $(grep -c '##' "$tmp/sim.log") CAN FD frames on its bus"
 
-# candump_stop FILE: wait until FILE stops growing (candump has read the queue), then stop candump
-candump_stop() {
-    local size=-1 i
-    for ((i = 0; i < 50; i++)); do
-        [[ $(stat -c %s "$1") -eq $size ]] && break
-        size=$(stat -c %s "$1")
-        sleep 0.2
-    done
-    kill -INT "$cd_pid"
-    wait "$cd_pid" 2>/dev/null
-    cd_pid=
-}
 
 # (1) and (2): two secured lockstep runs, the first one recorded
 for run in 1 2; do
@@ -57,7 +47,9 @@ for run in 1 2; do
     cd_pid=$!
     sleep 0.3
     tools/demo/run-scenario.sh "${sec[@]}" stop20 "$tmp/run$run" || fail "secured stop20 run $run did not complete"
-    candump_stop "$tmp/dump$run.log"
+    candump_done "$cd_pid" "$tmp/dump$run.log" "$(wc -l <"$tmp/sim.log")" ||
+        fail "run $run: candump logged $(wc -l <"$tmp/dump$run.log") frames of the $(wc -l <"$tmp/sim.log") on ecbs-sim's bus (load?)"
+    cd_pid=
     cmp -s "$tmp/run$run/stop20.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
     echo "ok: run $run: secured lockstep stop20 ($(($(wc -l <"$tmp/sim.csv") - 1)) ticks) byte-identical to the secured ecbs-sim's"

@@ -20,7 +20,9 @@
 # a line per frame; (5) ecbs-decode with the key marks every attacker frame
 # in the log refused and every genuine one [MAC OK].
 set -uo pipefail
-cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 2
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+cd "$root" || exit 2
+. tests/integration/lib.sh
 IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
 BIN=${ECBS_BIN:-build/bin}
 S=stop60
@@ -39,20 +41,6 @@ keys=(--set bus.security=secoc --set bus.key_id=5 --set "bus.key_dir=$tmp/keys")
 "$BIN/ecbs-sim" -q -c "tools/scenarios/$S.ini" "${long[@]}" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
     -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" || fail "secured ecbs-sim $S: $(cat "$tmp/sim.err")"
 
-# candump_stop FILE LINES: wait until FILE has LINES frames and stops growing (candump reads behind the
-# bus under load), then stop candump; fail if it never has them within 30 s
-candump_stop() {
-    local size=-1 i
-    for ((i = 0; i < 150; i++)); do
-        [[ $(wc -l <"$1") -ge $2 && $(stat -c %s "$1") -eq $size ]] && break
-        size=$(stat -c %s "$1")
-        sleep 0.2
-    done
-    kill -INT "$cd_pid"
-    wait "$cd_pid" 2>/dev/null
-    cd_pid=
-    [[ $(wc -l <"$1") -ge $2 ]] || fail "candump logged $(wc -l <"$1") frames of the $2 the run sent at least (load?)"
-}
 
 # What the checks read, and only that, is recorded (a full log of the bus loses frames under load): the
 # generator's messages but its Ack, EBC_BrakeCmd, and the EBC's sync (ecbs-decode --key needs it).
@@ -81,7 +69,9 @@ for run in 1 2; do
         att=
     fi
     # every frame of the secured ecbs-sim's bus, and the attacker's
-    candump_stop "$tmp/dump$run.log" $((expect + (run - 1) * BURSTS * BURST))
+    n=$((expect + (run - 1) * BURSTS * BURST))
+    candump_done "$cd_pid" "$tmp/dump$run.log" $n || fail "candump logged $(wc -l <"$tmp/dump$run.log") frames of the $n the run sent at least (load?)"
+    cd_pid=
     cmp -s "$tmp/run$run/$S.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
 done
