@@ -66,7 +66,12 @@ PKGS    := libsocketcan cmocka inih libcrypto
 # Errors are not thrown away: the pkg-check step below names a missing package
 # before anything compiles (otherwise it would surface as an undefined symbol).
 PKG_CFLAGS = $(shell $(PKG_CONFIG) --cflags $(PKGS))
-PKG_LIBS   = $(shell $(PKG_CONFIG) --libs $(PKGS))
+# libcrypto is not linked: the security profile loads it on first use
+# (common/secoc_crypto.c; linked, it would cost every daemon ~1.6 MB of RSS).
+# Its soname follows OpenSSL's major version (3.x: libcrypto.so.3).
+PKG_LIBS   = $(shell $(PKG_CONFIG) --libs $(filter-out libcrypto,$(PKGS))) -ldl
+LIBCRYPTO_LIBS = $(shell $(PKG_CONFIG) --libs libcrypto)
+LIBCRYPTO_SONAME = libcrypto.so.$(firstword $(subst ., ,$(shell $(PKG_CONFIG) --modversion libcrypto)))
 
 # -Wno-missing-field-initializers: parameter tables list rows positionally and leave the
 # type-specific trailing fields (choices, str_size) to zero on purpose.

@@ -34,8 +34,13 @@ int node_secoc_open(node_secoc_t *ns, const bus_cfg_t *cfg, const char *node, ch
     if (r < 0)
         return r;
     r = secoc_state_start(ns->fv_path, key.id, &ns->state, err, err_len);
-    if (r == 0 && secoc_link_init(&ns->link, node, &key, &ns->state) != 0)
-        r = errmsg(err, err_len, -EIO, "libcrypto has no AES-128-CMAC: the security profile cannot run");
+    if (r == 0) {
+        r = secoc_link_init(&ns->link, node, &key, &ns->state);
+        if (r == -ELIBACC)
+            r = errmsg(err, err_len, r, "security profile: %s", secoc_crypto_error());
+        else if (r != 0)
+            r = errmsg(err, err_len, -EIO, "libcrypto has no AES-128-CMAC: the security profile cannot run");
+    }
     secoc_key_clear(&key);
     if (r == 0)
         log_info("security profile on: key id %d from %s, trip %" PRIu32 " (%s)", cfg->key_id, ns->key_path,

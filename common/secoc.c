@@ -1,5 +1,6 @@
 /*
  * secoc.c - truncated AES-128-CMAC over libcrypto's EVP_MAC. See secoc.h.
+ * libcrypto's functions come from secoc_crypto.h (loaded on first use).
  */
 #include "secoc.h"
 
@@ -7,27 +8,32 @@
 #include <string.h>
 
 #include <openssl/core_names.h>
-#include <openssl/crypto.h>
-#include <openssl/evp.h>
-#include <openssl/params.h>
+#include <openssl/params.h> /* the OSSL_PARAM initialiser macros only: no function of it is called */
+
+#include "secoc_crypto.h"
 
 int secoc_mac_init(secoc_mac_t *m, const uint8_t key[SECOC_KEY_LEN])
 {
     char cipher[] = "AES-128-CBC"; /* CMAC is defined over the block cipher in CBC mode */
     OSSL_PARAM params[] = {
-        OSSL_PARAM_construct_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, 0),
-        OSSL_PARAM_construct_end(),
+        OSSL_PARAM_utf8_string(OSSL_MAC_PARAM_CIPHER, cipher, sizeof(cipher) - 1),
+        OSSL_PARAM_END,
     };
-    EVP_MAC *mac = EVP_MAC_fetch(NULL, "CMAC", NULL);
+    const secoc_crypto_t *c = secoc_crypto();
+    EVP_MAC *mac;
 
     m->ctx = NULL;
+    m->crypto = c;
+    if (c == NULL)
+        return -ELIBACC;
+    mac = c->mac_fetch(NULL, "CMAC", NULL);
     if (mac == NULL)
         return -EIO;
-    m->ctx = EVP_MAC_CTX_new(mac);
-    EVP_MAC_free(mac); /* the context holds its own reference */
+    m->ctx = c->mac_ctx_new(mac);
+    c->mac_free(mac); /* the context holds its own reference */
     if (m->ctx == NULL)
         return -ENOMEM;
-    if (EVP_MAC_init(m->ctx, key, SECOC_KEY_LEN, params) != 1) {
+    if (c->mac_init(m->ctx, key, SECOC_KEY_LEN, params) != 1) {
         secoc_mac_free(m);
         return -EIO;
     }
@@ -36,9 +42,9 @@ int secoc_mac_init(secoc_mac_t *m, const uint8_t key[SECOC_KEY_LEN])
 
 void secoc_mac_free(secoc_mac_t *m)
 {
-    if (m == NULL)
+    if (m == NULL || m->ctx == NULL)
         return;
-    EVP_MAC_CTX_free(m->ctx); /* clears the key schedule */
+    m->crypto->mac_ctx_free(m->ctx); /* clears the key schedule */
     m->ctx = NULL;
 }
 
@@ -57,8 +63,8 @@ int secoc_mac_full(secoc_mac_t *m, uint16_t data_id, const uint8_t *payload, siz
     for (int shift = 56; shift >= 0; shift -= 8)
         in[n++] = (uint8_t)(fv >> shift);
     /* Re-initialising with no key restarts the MAC under the key set at secoc_mac_init(). */
-    if (EVP_MAC_init(m->ctx, NULL, 0, NULL) != 1 || EVP_MAC_update(m->ctx, in, n) != 1 ||
-        EVP_MAC_final(m->ctx, out, &out_len, SECOC_CMAC_LEN) != 1 || out_len != SECOC_CMAC_LEN)
+    if (m->crypto->mac_init(m->ctx, NULL, 0, NULL) != 1 || m->crypto->mac_update(m->ctx, in, n) != 1 ||
+        m->crypto->mac_final(m->ctx, out, &out_len, SECOC_CMAC_LEN) != 1 || out_len != SECOC_CMAC_LEN)
         return -EIO;
     return 0;
 }
@@ -83,5 +89,5 @@ int secoc_verify(secoc_mac_t *m, uint16_t data_id, const uint8_t *payload, size_
     if (rc != 0)
         return rc;
     /* CRYPTO_memcmp takes the same time wherever the first difference is. */
-    return CRYPTO_memcmp(full, mac, SECOC_MAC_LEN) == 0 ? 0 : -EBADMSG;
+    return m->crypto->memcmp_ct(full, mac, SECOC_MAC_LEN) == 0 ? 0 : -EBADMSG;
 }

@@ -21,18 +21,22 @@
 
 #include <openssl/types.h>
 
+#include "secoc_crypto.h"
+
 #define SECOC_KEY_LEN     16u /* AES-128 */
 #define SECOC_CMAC_LEN    16u /* the untruncated CMAC */
 #define SECOC_MAC_LEN     4u  /* bytes of the MAC in the frame: 32 bits */
 #define SECOC_MAX_PAYLOAD 56u /* longest payload a MAC covers (a 64-byte FD frame less the trailer) */
 
 typedef struct {
-    EVP_MAC_CTX *ctx; /* keyed AES-128-CMAC; NULL when not initialised */
+    EVP_MAC_CTX *ctx;             /* keyed AES-128-CMAC; NULL when not initialised */
+    const secoc_crypto_t *crypto; /* libcrypto's functions (secoc_crypto.h) */
 } secoc_mac_t;
 
 /*
  * secoc_mac_init() - key a CMAC context with @key.
- * Return: 0; -ENOMEM or -EIO if libcrypto refused (no CMAC or AES-128-CBC in
+ * Return: 0; -ELIBACC if libcrypto could not be loaded (secoc_crypto_error()
+ * says why); -ENOMEM or -EIO if libcrypto refused (no CMAC or AES-128-CBC in
  * the provider in use). On failure @m is left unusable but safe to free.
  */
 int secoc_mac_init(secoc_mac_t *m, const uint8_t key[SECOC_KEY_LEN]);

@@ -12,15 +12,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <openssl/crypto.h>
-
 #include "errmsg.h"
 
 #define KEY_FILE_MAX 4096 /* a key file is a few lines; anything longer is not one */
 
 void secoc_key_clear(secoc_key_t *key)
 {
-    OPENSSL_cleanse(key, sizeof(*key));
+    explicit_bzero(key, sizeof(*key));
 }
 
 static int hex_digit(char c)
@@ -157,7 +155,7 @@ int secoc_key_load(const char *path, unsigned want_id, secoc_key_t *key, char *e
         }
     }
     close(fd);
-    OPENSSL_cleanse(buf, sizeof(buf));
+    explicit_bzero(buf, sizeof(buf));
     if (rc == 0 && want_id != 0 && key->id != want_id)
         rc = errmsg(err, err_len, -EKEYREJECTED, "key file %s holds key id %u, the configuration expects %u",
                     path, key->id, want_id);
@@ -177,10 +175,10 @@ int secoc_key_format(const secoc_key_t *key, char *buf, size_t buf_len)
                  "# ECBS security profile key (AES-128-CMAC). Secret: mode 0600, owned by the node's user.\n"
                  "key_id = %u\nkey = %s\n",
                  key->id, hex);
-    OPENSSL_cleanse(hex, sizeof(hex));
+    explicit_bzero(hex, sizeof(hex));
     if (n < 0 || (size_t)n >= buf_len) {
         if (buf_len > 0)
-            OPENSSL_cleanse(buf, buf_len);
+            explicit_bzero(buf, buf_len);
         return -ENOSPC;
     }
     return n;
