@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fmt_fixed.h"
 #include "physics.h"
 
 void recorder_init(recorder_t *r, FILE *trace, const char *scenario, const char *mode,
@@ -27,6 +28,29 @@ void recorder_init(recorder_t *r, FILE *trace, const char *scenario, const char 
               "i_b_A,charge_pack,front_slip,faults,rear_machine_torque_Nm,rear_regen_W,f_front_N,f_rear_N,"
               "rear_slip\n",
               trace);
+}
+
+/* A trace row being written: a small buffer passed on to the FILE whenever one more number might not fit. */
+typedef struct {
+    FILE *trace;
+    char *end;
+    char buf[2 * FMT_FIXED_MAX + 2];
+} row_t;
+
+static void row_room(row_t *w)
+{
+    if ((size_t)(w->end - w->buf) + FMT_FIXED_MAX + 2 > sizeof(w->buf)) {
+        fwrite(w->buf, 1, (size_t)(w->end - w->buf), w->trace);
+        w->end = w->buf;
+    }
+}
+
+/* One "%.<decimals>f," field. */
+static void row_fixed(row_t *w, double x, unsigned decimals)
+{
+    row_room(w);
+    w->end = fmt_fixed(w->end, x, decimals);
+    *w->end++ = ',';
 }
 
 static void track_max(double *m, double v)
@@ -62,17 +86,51 @@ void recorder_tick(recorder_t *r, const plant_t *p, const plant_rider_t *hands, 
 
     if (r->trace == NULL)
         return;
-    /* Fixed formats: the lockstep and in-process traces must match byte for byte. */
-    fprintf(r->trace,
-            "%.3f,%.3f,%.2f,%.2f,%d,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.1f,%.2f,%.3f,%.3f,%.3f,%.3f,%d,%.4f,"
-            "%u,%.2f,%.1f,%.1f,%.1f,%.4f\n",
-            t->t_s, phys_mps_to_kmh(t->v_mps), 0.5 * (hands->lever1_pct + hands->lever2_pct),
-            hands->throttle_pct, obs->mode, obs->f_total_N, t->f_regen_N, t->f_hyd_N,
-            obs->regen_torque_req_Nm, obs->gen_torque_Nm, obs->gen_bus_V, obs->gen_bus_A, obs->gen_power_W,
-            phys_torque_Nm(r->kt_Nm_per_A, obs->gen_bus_A), obs->soc_pct[0], obs->soc_pct[1],
-            p->pack[0].current_A, p->pack[1].current_A, obs->charge_pack, t->front_slip,
-            (unsigned)obs->faults, t->rear_torque_Nm, t->rear_regen_bus_W, t->f_front_N, t->f_rear_N,
-            t->rear_slip);
+    /* Fixed formats: the lockstep and in-process traces must match byte for byte. The row is what
+     * fprintf(trace,
+     * "%.3f,%.3f,%.2f,%.2f,%d,%.1f,%.1f,%.1f,%.2f,%.2f,%.2f,%.2f,%.1f,%.2f,%.3f,%.3f,%.3f,%.3f,
+     * %d,%.4f,%u,%.2f,%.1f,%.1f,%.1f,%.4f\n", ...) writes, formatted by fmt_fixed.h (printf's float code
+     * was a third of a traced ecbs-sim run). */
+    row_t w;
+
+    w.trace = r->trace;
+    w.end = w.buf;
+
+    row_fixed(&w, t->t_s, 3);
+    row_fixed(&w, phys_mps_to_kmh(t->v_mps), 3);
+    row_fixed(&w, 0.5 * (hands->lever1_pct + hands->lever2_pct), 2);
+    row_fixed(&w, hands->throttle_pct, 2);
+    row_room(&w);
+    w.end = fmt_int(w.end, obs->mode);
+    *w.end++ = ',';
+    row_fixed(&w, obs->f_total_N, 1);
+    row_fixed(&w, t->f_regen_N, 1);
+    row_fixed(&w, t->f_hyd_N, 1);
+    row_fixed(&w, obs->regen_torque_req_Nm, 2);
+    row_fixed(&w, obs->gen_torque_Nm, 2);
+    row_fixed(&w, obs->gen_bus_V, 2);
+    row_fixed(&w, obs->gen_bus_A, 2);
+    row_fixed(&w, obs->gen_power_W, 1);
+    row_fixed(&w, phys_torque_Nm(r->kt_Nm_per_A, obs->gen_bus_A), 2);
+    row_fixed(&w, obs->soc_pct[0], 3);
+    row_fixed(&w, obs->soc_pct[1], 3);
+    row_fixed(&w, p->pack[0].current_A, 3);
+    row_fixed(&w, p->pack[1].current_A, 3);
+    row_room(&w);
+    w.end = fmt_int(w.end, obs->charge_pack);
+    *w.end++ = ',';
+    row_fixed(&w, t->front_slip, 4);
+    row_room(&w);
+    w.end = fmt_uint(w.end, (unsigned)obs->faults);
+    *w.end++ = ',';
+    row_fixed(&w, t->rear_torque_Nm, 2);
+    row_fixed(&w, t->rear_regen_bus_W, 1);
+    row_fixed(&w, t->f_front_N, 1);
+    row_fixed(&w, t->f_rear_N, 1);
+    row_room(&w);
+    w.end = fmt_fixed(w.end, t->rear_slip, 4);
+    *w.end++ = '\n';
+    fwrite(w.buf, 1, (size_t)(w.end - w.buf), w.trace);
 }
 
 void recorder_finish(recorder_t *r, const plant_t *p)

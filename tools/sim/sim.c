@@ -320,6 +320,13 @@ int main(int argc, char **argv)
 
     if (plant_trace_open(o.trace_path, &trace) != 0)
         return 2;
+    /* A trace is some 150 bytes a tick, written a thousand times faster than real time: 64 KiB writes
+     * instead of stdio's 4 KiB (the daemon keeps the default: its buffer would be resident memory). */
+    if (trace != NULL) {
+        static char trace_buf[64 * 1024];
+
+        (void)setvbuf(trace, trace_buf, _IOFBF, sizeof(trace_buf));
+    }
     if (plant_run_init(&s.run, &cfg, &rc, conf.pp.max_duration_s, true, 0, trace, name,
                        o.mode ? o.mode : "sim") != 0) {
         log_error("the DBC lacks a message the plant needs");
