@@ -6,10 +6,15 @@
  *             floor of any codec that moves the same bytes
  *   dbc       the run-time DBC codec (common/dbc_codec.c: extract + physical and
  *             back, per signal) on the same frame, as ecbs-decode does it
- *   shift     a plain shift-and-mask codec: the frame as one little-endian
- *             64-bit word, each signal's raw value (what the generated structs
- *             hold) out by one shift and one mask, and back; its layout table
- *             is filled from the DBC at start-up, nothing written by hand
+ *   shift     a plain shift-and-mask codec with the shifts and masks as
+ *             compile-time constants, one unpack and one pack per message:
+ *             the frame as one little-endian 64-bit word, each signal's raw
+ *             value (what the generated structs hold) out by one shift and one
+ *             mask, and back; generated from the DBC by shift-ref-gen
+ *             (shift_ref_gen.c) into build/gen/bench_shift_ref.c, nothing
+ *             written by hand. The reference to beat: "gen/shift" <= 1
+ *   table     the same with the shifts in a table filled from the DBC at
+ *             start-up and applied in a loop (run-time shifts)
  *
  * Frames are random bytes with the multiplexor (PLANT_PackSense, BMS_Energy)
  * set to a value the DBC defines, so the multiplexed messages time their
@@ -33,10 +38,15 @@
 #include "dbc.h"
 #include "e2e.h"
 #include "ecbs_msgs.h"
+#include "tools/bench_codec/shift_ref.h"
 
 #define RUNS       11
 #define ITER       100000
 #define STRUCT_MAX 512
+/* Inputs prepared before timing and taken in turn: writing a byte of the frame each round would make
+ * every codec that reads it as one 64-bit word wait for the store (no store-to-load forwarding from a
+ * narrow store into a wider load), which a frame that came from the socket never does. */
+#define N_FRAMES 16
 
 static volatile uint32_t sink; /* keeps the optimiser from dropping the work */
 
@@ -64,7 +74,10 @@ static double median(double *v, size_t n)
 typedef struct {
     const ecbs_msg_info_t *gen;
     const dbc_message_t *dbc;
+    const bench_shift_ref_t *ref; /* the generated constant-shift reference */
     uint8_t frame[8];
+    uint8_t frames[N_FRAMES]
+                  [8]; /* frame with its vary byte set to N_FRAMES values: the inputs taken in turn */
     alignas(max_align_t) unsigned char st[STRUCT_MAX];
     double phys[64];
     size_t vary; /* the byte changed every round: one the multiplexor does not use */
@@ -81,8 +94,8 @@ static void run_gen(job_t *j)
     uint32_t acc = 0;
 
     for (int i = 0; i < ITER; i++) {
-        j->frame[j->vary] = (uint8_t)i; /* changing input each round */
-        j->gen->unpack(j->st, j->frame, j->gen->length);
+        const uint8_t *in = j->frames[i % N_FRAMES]; /* changing input each round */
+        j->gen->unpack(j->st, in, j->gen->length);
         j->gen->pack(f, j->st, sizeof f);
         acc += f[1];
     }
@@ -95,8 +108,7 @@ static void run_memcpy(job_t *j)
     uint32_t acc = 0;
 
     for (int i = 0; i < ITER; i++) {
-        j->frame[j->vary] = (uint8_t)i;
-        memcpy(j->st, j->frame, sizeof f);
+        memcpy(j->st, j->frames[i % N_FRAMES], sizeof f);
         __asm__ volatile("" : : "r"(j->st) : "memory"); /* the copy must really happen */
         memcpy(f, j->st, sizeof f);
         acc += f[1];
@@ -114,12 +126,12 @@ static void run_dbc(job_t *j)
     for (int i = 0; i < ITER; i++) {
         uint64_t mux = 0, raw;
         bool has_mux;
-        j->frame[j->vary] = (uint8_t)i;
-        has_mux = dbc_message_mux(m, j->frame, m->dlc, &mux) == 0;
+        const uint8_t *in = j->frames[i % N_FRAMES];
+        has_mux = dbc_message_mux(m, in, m->dlc, &mux) == 0;
         for (size_t s = 0; s < m->signal_count && s < 64; s++) {
             if (has_mux && !dbc_signal_active(&m->signals[s], mux))
                 continue;
-            if (dbc_signal_extract(&m->signals[s], j->frame, m->dlc, &raw) == 0)
+            if (dbc_signal_extract(&m->signals[s], in, m->dlc, &raw) == 0)
                 j->phys[s] = dbc_raw_to_physical(&m->signals[s], raw);
         }
         memset(f, 0, sizeof f);
@@ -155,9 +167,7 @@ static void run_shift(job_t *j)
     uint32_t acc = 0;
 
     for (int i = 0; i < ITER; i++) {
-        uint64_t v;
-        j->frame[j->vary] = (uint8_t)i;
-        v = load_le64(j->frame);
+        uint64_t v = load_le64(j->frames[i % N_FRAMES]);
         for (size_t s = 0; s < j->n_sm; s++)
             j->sm_raw[s] = v >> j->sm_shift[s] & j->sm_mask[s];
         __asm__ volatile("" : : "r"(j->sm_raw) : "memory"); /* the values must really be stored */
@@ -168,6 +178,28 @@ static void run_shift(job_t *j)
         acc += f[1];
     }
     sink += acc;
+}
+
+static void run_ref(job_t *j)
+{
+    uint8_t f[8];
+    uint32_t acc = 0;
+
+    for (int i = 0; i < ITER; i++) {
+        j->ref->unpack(j->frames[i % N_FRAMES], j->sm_raw);
+        __asm__ volatile("" : : "r"(j->sm_raw) : "memory"); /* the values must really be stored */
+        j->ref->pack(f, j->sm_raw);
+        acc += f[1];
+    }
+    sink += acc;
+}
+
+static const bench_shift_ref_t *find_ref(uint32_t id, bool extended)
+{
+    for (size_t i = 0; i < bench_shift_ref_count; i++)
+        if (bench_shift_ref[i].frame_id == id && bench_shift_ref[i].is_extended == extended)
+            return &bench_shift_ref[i];
+    return NULL;
 }
 
 /*
@@ -200,6 +232,10 @@ static int setup_frame(job_t *j, uint32_t *x)
                 break;
             }
     }
+    for (int k = 0; k < N_FRAMES; k++) {
+        memcpy(j->frames[k], j->frame, sizeof j->frame);
+        j->frames[k][j->vary] = (uint8_t)(k * 17);
+    }
     j->n_sm = 0;
     for (size_t s = 0; s < m->signal_count && j->n_sm < 64; s++) {
         const dbc_signal_t *sg = &m->signals[s];
@@ -215,10 +251,10 @@ static int setup_frame(job_t *j, uint32_t *x)
 }
 
 /*
- * The four codecs take turns within each run, so a burst of load from other
+ * The five codecs take turns within each run, so a burst of load from other
  * processes hits all of them alike; out[k] = median ns per pair of fns[k].
  */
-#define N_CODECS 4
+#define N_CODECS 5
 static void time_medians(void (*const fns[N_CODECS])(job_t *), job_t *j, double out[N_CODECS])
 {
     double t[N_CODECS][RUNS];
@@ -263,7 +299,7 @@ static double time_e2e(void)
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "dbc/ecbs.dbc";
-    double gen_all[64], dbc_all[64], mem_all[64], sm_all[64];
+    double gen_all[64], dbc_all[64], mem_all[64], sm_all[64], tab_all[64];
     size_t n = 0;
     dbc_t *dbc = NULL;
     dbc_error_t err;
@@ -277,8 +313,8 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("pack+unpack, ns per message (median of %d runs x %d pairs)\n", RUNS, ITER);
-    printf("%-22s %8s %8s %8s %8s %11s %9s %9s\n", "message", "memcpy", "shift", "gen", "dbc", "gen/memcpy",
-           "gen/shift", "dbc/gen");
+    printf("%-22s %8s %8s %8s %8s %8s %11s %9s %9s\n", "message", "memcpy", "table", "shift", "gen", "dbc",
+           "gen/memcpy", "gen/shift", "dbc/gen");
     for (size_t i = 0; i < ecbs_msg_count && n < 64; i++) {
         memset(&j, 0, sizeof j);
         j.gen = &ecbs_msg_table[i];
@@ -287,29 +323,39 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_codec: %s: not in %s or struct too large, skipped\n", j.gen->name, path);
             continue;
         }
-        if (setup_frame(&j, &x) < 0) {
+        j.ref = find_ref(j.gen->frame_id, j.gen->is_extended);
+        if (setup_frame(&j, &x) < 0 || j.ref == NULL) {
             fprintf(stderr, "bench_codec: %s: a Motorola signal, no shift-and-mask reference; skipped\n",
                     j.gen->name);
             continue;
         }
         {
-            static void (*const fns[N_CODECS])(job_t *) = { run_memcpy, run_shift, run_gen, run_dbc };
+            static void (*const fns[N_CODECS])(job_t *) = { run_memcpy, run_shift, run_ref, run_gen,
+                                                            run_dbc };
             double t[N_CODECS];
             time_medians(fns, &j, t);
             mem_all[n] = t[0];
-            sm_all[n] = t[1];
-            gen_all[n] = t[2];
-            dbc_all[n] = t[3];
+            tab_all[n] = t[1];
+            sm_all[n] = t[2];
+            gen_all[n] = t[3];
+            dbc_all[n] = t[4];
         }
-        printf("%-22s %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", j.gen->name, mem_all[n], sm_all[n],
-               gen_all[n], dbc_all[n], gen_all[n] / mem_all[n], gen_all[n] / sm_all[n],
+        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", j.gen->name, mem_all[n],
+               tab_all[n], sm_all[n], gen_all[n], dbc_all[n], gen_all[n] / mem_all[n], gen_all[n] / sm_all[n],
                dbc_all[n] / gen_all[n]);
         n++;
     }
     if (n > 0) {
+        double ratio[64];
+
+        for (size_t i = 0; i < n; i++)
+            ratio[i] = gen_all[i] / sm_all[i];
+        double r = median(ratio, n); /* before the medians below sort their arrays */
         double g = median(gen_all, n), d = median(dbc_all, n), m = median(mem_all, n), sm = median(sm_all, n);
-        printf("%-22s %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", "median over messages", m, sm, g, d,
-               g / m, g / sm, d / g);
+        double tb = median(tab_all, n);
+        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", "median over messages", m, tb, sm,
+               g, d, g / m, g / sm, d / g);
+        printf("median over messages of gen/shift: %.2f\n", r);
     }
     printf("e2e_protect + e2e_check (8 bytes): %.1f ns per frame\n", time_e2e());
     dbc_free(dbc);
