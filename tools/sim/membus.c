@@ -6,6 +6,8 @@
 #include <errno.h>
 #include <string.h>
 
+_Static_assert(MEMBUS_MAX_PORTS <= 8, "membus_t.std_ports holds one bit per port in a byte");
+
 void membus_init(membus_t *b)
 {
     memset(b, 0, sizeof(*b));
@@ -16,6 +18,9 @@ int membus_add_port(membus_t *b, const membus_port_t *port)
     if (b->nports == MEMBUS_MAX_PORTS)
         return -ENOSPC;
     b->ports[b->nports] = *port;
+    for (canid_t id = 0; id <= CAN_SFF_MASK; id++)
+        if (membus_filter_match(port->filters, port->n_filters, id))
+            b->std_ports[id] |= (uint8_t)(1u << b->nports);
     return b->nports++;
 }
 
@@ -57,12 +62,15 @@ int membus_set_faults(membus_t *b, fault_bus_t *fb)
 static uint64_t deliver(membus_t *b, const struct can_frame *f, int sender, uint32_t mask)
 {
     uint64_t delivered = 0;
+    uint32_t std = f->can_id <= CAN_SFF_MASK ? b->std_ports[f->can_id] : 0;
 
     for (int p = 0; p < b->nports; p++) {
         membus_port_t *port = &b->ports[p];
 
-        if (p == sender || !(mask & (1u << p)) ||
-            !membus_filter_match(port->filters, port->n_filters, f->can_id))
+        if (p == sender || !(mask & (1u << p)))
+            continue;
+        if (f->can_id <= CAN_SFF_MASK ? !(std & (1u << p))
+                                      : !membus_filter_match(port->filters, port->n_filters, f->can_id))
             continue;
         port->received++;
         delivered++;

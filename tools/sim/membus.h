@@ -18,7 +18,7 @@
 
 #include "fault_plan.h"
 
-#define MEMBUS_MAX_PORTS 8
+#define MEMBUS_MAX_PORTS 8    /* a bit each in membus_t.std_ports */
 #define MEMBUS_QUEUE     1024 /* frames in flight; far above one tick's traffic */
 
 typedef struct {
@@ -33,6 +33,9 @@ typedef struct {
 typedef struct {
     membus_port_t ports[MEMBUS_MAX_PORTS];
     int nports;
+    /* Per standard identifier (a can_id below 2048: 11 bits, no flag), bit p set if port p's filters take
+     * it: filled when a port is added, so a frame finds its receivers without walking the filter lists. */
+    uint8_t std_ports[CAN_SFF_MASK + 1];
     struct {
         struct can_frame f;
         int sender;
@@ -44,7 +47,8 @@ typedef struct {
 
 void membus_init(membus_t *b);
 
-/* membus_add_port() - Return: the port's index, or -ENOSPC. */
+/* membus_add_port() - Return: the port's index, or -ENOSPC. Its filters are read here (and kept for
+ * identifiers with a flag), so they must not change afterwards. */
 int membus_add_port(membus_t *b, const membus_port_t *port);
 
 /* membus_send() - queue a frame from port @sender. Return: 0, or -ENOBUFS (counted in dropped). */
