@@ -18,3 +18,41 @@ div() { awk -v a="$1" -v b="$2" 'BEGIN { if (b == 0) print 0; else printf "%.6g"
 json_num() {
     sed -n "s/.*\"$2\": *\(-\?[0-9.eE+-]*\).*/\1/p" "$1" | head -n1
 }
+
+# set_args_from "NAME=VALUE ...": the array set_args of --set options, one per word. (No process
+# substitution: the UML guest has no /dev/fd.)
+set_args_from() {
+    local s
+    set_args=()
+    for s in $1; do
+        set_args+=(--set "$s")
+    done
+}
+
+# The background programs of a vcan part, by name: NAME -> PID. stop_one NAME: SIGTERM and wait for
+# it; stop_all: every one still listed (the scripts' EXIT trap).
+declare -A bg_pid=()
+stop_one() {
+    kill -TERM "${bg_pid[$1]}" 2>/dev/null
+    wait "${bg_pid[$1]}" 2>/dev/null
+    unset "bg_pid[$1]"
+}
+stop_all() {
+    local n
+    for n in "${!bg_pid[@]}"; do stop_one "$n"; done
+}
+
+# dispatch "$@": the command line every bench script takes. `--vcan DIR` (what vcan-run.sh runs inside
+# the guest) runs the script's vcan_part DIR and exits with its status; no argument returns to the host
+# part; anything else is a usage error (exit 2).
+dispatch() {
+    if [[ ${1:-} == --vcan ]]; then
+        [[ $# -eq 2 && -n ${ECBS_CANIF:-} ]] || fail "--vcan DIR is run by vcan-run.sh (ECBS_CANIF unset)"
+        vcan_part "$2"
+        exit $?
+    fi
+    [[ $# -eq 0 ]] || {
+        echo "usage: tools/bench_suite/${0##*/}   (settings: see the header)" >&2
+        exit 2
+    }
+}

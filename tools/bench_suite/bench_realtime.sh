@@ -54,25 +54,12 @@ prog=bench-realtime
 # shellcheck source=tools/bench_suite/bench_lib.sh
 . "$root/tools/bench_suite/bench_lib.sh"
 
-set_args=()
-for s in $RT_SET; do
-    set_args+=(--set "$s")
-done
+set_args_from "$RT_SET"
 
 # ---------------------------------------------------------------------------
 # The vcan part (run by vcan-run.sh with ECBS_CANIF set): leaves in DIR the
 # candump log, the trace and summary, every program's log and DIR/procs.txt
 # (NAME PID START_SWITCHES END_SWITCHES WINDOW_S VMHWM_kB).
-declare -A bg_pid=()
-stop_one() {
-    kill -TERM "${bg_pid[$1]}" 2>/dev/null
-    wait "${bg_pid[$1]}" 2>/dev/null
-    unset "bg_pid[$1]"
-}
-stop_all() {
-    local n
-    for n in "${!bg_pid[@]}"; do stop_one "$n"; done
-}
 status_field() { sed -n "s/^$2:[[:space:]]*\([0-9]*\).*/\1/p" "/proc/$1/status" 2>/dev/null; }
 
 tmp=
@@ -146,15 +133,7 @@ $(sub "$t_b" "$t_a") $(status_field "${bg_pid[$name]}" VmHWM)" >>"$dir/procs.txt
     return 0
 }
 
-if [[ ${1:-} == --vcan ]]; then
-    [[ $# -eq 2 && -n ${ECBS_CANIF:-} ]] || fail "--vcan DIR is run by vcan-run.sh (ECBS_CANIF unset)"
-    vcan_part "$2"
-    exit $?
-fi
-[[ $# -eq 0 ]] || {
-    echo "usage: tools/bench_suite/bench_realtime.sh   (settings: see the header)" >&2
-    exit 2
-}
+dispatch "$@"
 
 # ---------------------------------------------------------------------------
 # The host part.

@@ -48,25 +48,11 @@ median() {
         if (NR % 2) printf "%.6g", v[(NR + 1) / 2]; else printf "%.6g", (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 
-# set_args: the array of --set NAME=VALUE options from LS_SET. (No process
-# substitution: the UML guest has no /dev/fd.)
-set_args=()
-for s in $LS_SET; do
-    set_args+=(--set "$s")
-done
+set_args_from "$LS_SET"
 
 # ---------------------------------------------------------------------------
 # The vcan part: run by vcan-run.sh with ECBS_CANIF set. Writes DIR/vcan.env
 # (KEY=number lines) and DIR/lockstep.csv / DIR/lockstep.json.
-declare -A bg_pid=()
-stop_all() {
-    local n
-    for n in "${!bg_pid[@]}"; do
-        kill -TERM "${bg_pid[$n]}" 2>/dev/null
-        wait "${bg_pid[$n]}" 2>/dev/null
-        unset "bg_pid[$n]"
-    done
-}
 
 # wait_rx PATTERN COUNT: wait (at most 5 s) until /proc/net/can/rcvlist_sff
 # lists COUNT receivers on $IF whose line matches PATTERN, i.e. the processes
@@ -155,15 +141,7 @@ vcan_part() {
     return 0
 }
 
-if [[ ${1:-} == --vcan ]]; then
-    [[ $# -eq 2 && -n ${ECBS_CANIF:-} ]] || fail "--vcan DIR is run by vcan-run.sh (ECBS_CANIF unset)"
-    vcan_part "$2"
-    exit $?
-fi
-[[ $# -eq 0 ]] || {
-    echo "usage: tools/bench_suite/bench_suite.sh   (settings: see the header)" >&2
-    exit 2
-}
+dispatch "$@"
 
 # ---------------------------------------------------------------------------
 # The host part.
