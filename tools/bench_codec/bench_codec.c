@@ -26,6 +26,9 @@
  * differ; the ratios are what to compare.
  *
  *   build/bench/bench_codec [DBC]     (default dbc/ecbs.dbc)
+ *
+ * Also writes every figure to $ECBS_BENCH_OUT/codec.json (default build/bench/codec.json), as the suite's
+ * scripts write theirs.
  */
 #include <stdalign.h>
 #include <stddef.h>
@@ -296,10 +299,43 @@ static double time_e2e(void)
     return median(t, RUNS);
 }
 
+/* The figures as JSON: per message ns per pack + unpack of each codec and gen / shift. Return: 0, 1 if
+ * unwritable. */
+static int write_json(const char *const *names, size_t n, const double *mem, const double *tab,
+                      const double *sm, const double *gen, const double *dbc, double e2e_ns)
+{
+    const char *dir = getenv("ECBS_BENCH_OUT");
+    char path[4096];
+    FILE *f;
+
+    snprintf(path, sizeof path, "%s/codec.json", dir != NULL && dir[0] != '\0' ? dir : "build/bench");
+    f = fopen(path, "w");
+    if (f == NULL) {
+        perror(path);
+        return 1;
+    }
+    fprintf(
+        f,
+        "{\n  \"unit\": \"ns per pack + unpack\", \"runs\": %d, \"pairs_per_run\": %d,\n  \"messages\": [\n",
+        RUNS, ITER);
+    for (size_t i = 0; i < n; i++)
+        fprintf(f,
+                "    {\"name\": \"%s\", \"memcpy\": %.2f, \"table\": %.2f, \"shift\": %.2f, \"gen\": %.2f, "
+                "\"dbc\": %.1f, \"gen_over_shift\": %.3f}%s\n",
+                names[i], mem[i], tab[i], sm[i], gen[i], dbc[i], gen[i] / sm[i], i + 1 < n ? "," : "");
+    fprintf(f, "  ],\n  \"e2e_protect_check_ns\": %.1f\n}\n", e2e_ns);
+    if (fclose(f) != 0) {
+        perror(path);
+        return 1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "dbc/ecbs.dbc";
     double gen_all[64], dbc_all[64], mem_all[64], sm_all[64], tab_all[64];
+    const char *names[64];
     size_t n = 0;
     dbc_t *dbc = NULL;
     dbc_error_t err;
@@ -340,11 +376,15 @@ int main(int argc, char **argv)
             gen_all[n] = t[3];
             dbc_all[n] = t[4];
         }
+        names[n] = j.gen->name;
         printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", j.gen->name, mem_all[n],
                tab_all[n], sm_all[n], gen_all[n], dbc_all[n], gen_all[n] / mem_all[n], gen_all[n] / sm_all[n],
                dbc_all[n] / gen_all[n]);
         n++;
     }
+    double e2e_ns = time_e2e();
+    int rc =
+        write_json(names, n, mem_all, tab_all, sm_all, gen_all, dbc_all, e2e_ns); /* before median() sorts */
     if (n > 0) {
         double ratio[64];
 
@@ -357,7 +397,7 @@ int main(int argc, char **argv)
                g, d, g / m, g / sm, d / g);
         printf("median over messages of gen/shift: %.2f\n", r);
     }
-    printf("e2e_protect + e2e_check (8 bytes): %.1f ns per frame\n", time_e2e());
+    printf("e2e_protect + e2e_check (8 bytes): %.1f ns per frame\n", e2e_ns);
     dbc_free(dbc);
-    return 0;
+    return rc;
 }
