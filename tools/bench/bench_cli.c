@@ -1,7 +1,9 @@
 /*
- * bench_cli.c - --help, --version, usage errors and the stop signals of the bench tools.
+ * bench_cli.c - --help, --version, usage errors, number options and the stop signals of the bench tools.
  */
 #include "bench_cli.h"
+
+#include <stdlib.h>
 
 #ifndef ECBS_VERSION
 #define ECBS_VERSION "unknown"
@@ -24,6 +26,36 @@ int bench_cli_answer(const char *prog, int parsed, void (*usage)(FILE *out))
         fprintf(stderr, "Try '%s --help'.\n", prog);
         return BENCH_EXIT_USAGE;
     }
+}
+
+int bench_cli_number(const char *prog, const char *opt, const char *arg, double lo, double hi,
+                     const char *what, double *v)
+{
+    char *end;
+    double x = strtod(arg, &end);
+
+    /* !(x >= lo) also refuses NaN, which every comparison fails */
+    if (*end || end == arg || !(x >= lo) || x > hi) {
+        fprintf(stderr, "%s: %s %s: %s\n", prog, opt, arg, what);
+        return BENCH_ARGS_BAD;
+    }
+    *v = x;
+    return 0;
+}
+
+int bench_cli_count(const char *prog, const char *opt, const char *arg, unsigned long lo, unsigned long hi,
+                    const char *what, unsigned long *v)
+{
+    char *end;
+    unsigned long x = strtoul(arg, &end, 10);
+
+    /* a leading '-' wraps around to a huge value: refused by @hi */
+    if (*end || end == arg || x < lo || x > hi) {
+        fprintf(stderr, "%s: %s %s: %s\n", prog, opt, arg, what);
+        return BENCH_ARGS_BAD;
+    }
+    *v = x;
+    return 0;
 }
 
 static void on_signal(int sig)

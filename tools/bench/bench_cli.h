@@ -1,6 +1,7 @@
 /*
  * bench_cli.h - what the bench tools' main()s share: the answer to --help,
- * --version and a usage error, and a stop flag for SIGINT / SIGTERM.
+ * --version and a usage error, the checks of a number option's value, and a
+ * stop flag for SIGINT / SIGTERM.
  */
 #ifndef ECBS_BENCH_CLI_H
 #define ECBS_BENCH_CLI_H
@@ -19,6 +20,19 @@ enum { BENCH_ARGS_RUN = 0, BENCH_ARGS_HELP = 1, BENCH_ARGS_VERSION = 2, BENCH_AR
  * Return: -1 to go on (BENCH_ARGS_RUN), else the exit status.
  */
 int bench_cli_answer(const char *prog, int parsed, void (*usage)(FILE *out));
+
+/*
+ * bench_cli_number() - @arg of option @opt as a number in [@lo, @hi] (strtod;
+ * the whole argument, NaN refused; @hi may be INFINITY). Otherwise print
+ * "PROG: OPT ARG: WHAT" on stderr, WHAT saying what is wanted.
+ * Return: 0 and the number in *@v, or -1 (the parser's BENCH_ARGS_BAD).
+ */
+int bench_cli_number(const char *prog, const char *opt, const char *arg, double lo, double hi,
+                     const char *what, double *v);
+
+/* bench_cli_count() - the same for a whole number in [@lo, @hi] (strtoul, base 10). */
+int bench_cli_count(const char *prog, const char *opt, const char *arg, unsigned long lo, unsigned long hi,
+                    const char *what, unsigned long *v);
 
 /* Set once SIGINT or SIGTERM arrived (after bench_cli_catch_stop()). */
 extern volatile sig_atomic_t bench_stop_requested;

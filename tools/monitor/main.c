@@ -10,8 +10,10 @@
  * and single steps.
  */
 #include <errno.h>
+#include <float.h>
 #include <getopt.h>
 #include <inttypes.h>
+#include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,6 +28,7 @@
 #include "tools/bench/bench_log.h"
 #include "tools/bench/bench_names.h"
 
+#define PROG       "ecbs-monitor"
 #define EXIT_USAGE BENCH_EXIT_USAGE
 /* 32 MiB (the kernel doubles it): some 40 000 frames, seconds of a busy bus while the monitor is not
  * scheduled (a loaded machine, User-Mode Linux); beyond net.core.rmem_max it needs root (SO_RCVBUFFORCE). */
@@ -114,7 +117,7 @@ static int parse_args(opts_t *o, int argc, char **argv)
         { NULL, 0, NULL, 0 },
     };
     int c;
-    char *end;
+    unsigned long v;
 
     memset(o, 0, sizeof(*o));
     o->speed = 1.0;
@@ -145,43 +148,30 @@ static int parse_args(opts_t *o, int argc, char **argv)
             o->record_path = optarg;
             break;
         case 's':
-            o->speed = strtod(optarg, &end);
-            if (*end || end == optarg || !(o->speed >= 0.0) || o->speed > 1e6) {
-                fprintf(stderr, "ecbs-monitor: --speed %s: must be a number >= 0\n", optarg);
+            if (bench_cli_number(PROG, "--speed", optarg, 0.0, 1e6, "must be a number >= 0", &o->speed) < 0)
                 return -1;
-            }
             break;
-        case 'b': {
-            unsigned long v = strtoul(optarg, &end, 10);
-            if (*end || end == optarg || v < 1000 || v > 10000000) {
-                fprintf(stderr, "ecbs-monitor: --bitrate %s: must be 1000..10000000 bit/s\n", optarg);
+        case 'b':
+            if (bench_cli_count(PROG, "--bitrate", optarg, 1000, 10000000, "must be 1000..10000000 bit/s",
+                                &v) < 0)
                 return -1;
-            }
             o->bitrate = (uint32_t)v;
             break;
-        }
-        case 'R': {
-            long v = strtol(optarg, &end, 10);
-            if (*end || end == optarg || v < 10 || v > 10000) {
-                fprintf(stderr, "ecbs-monitor: --refresh %s: must be 10..10000 ms\n", optarg);
+        case 'R':
+            if (bench_cli_count(PROG, "--refresh", optarg, 10, 10000, "must be 10..10000 ms", &v) < 0)
                 return -1;
-            }
             o->refresh_ms = (int)v;
             break;
-        }
         case 'S':
-            o->stop_at_s = strtod(optarg, &end);
-            if (*end || end == optarg || !(o->stop_at_s >= 0.0)) {
-                fprintf(stderr, "ecbs-monitor: --stop-at %s: seconds of log time >= 0\n", optarg);
+            if (bench_cli_number(PROG, "--stop-at", optarg, 0.0, INFINITY, "seconds of log time >= 0",
+                                 &o->stop_at_s) < 0)
                 return -1;
-            }
             break;
         case 't':
-            o->duration_s = strtod(optarg, &end);
-            if (*end || end == optarg || !(o->duration_s > 0.0)) {
-                fprintf(stderr, "ecbs-monitor: --duration %s: must be a number of seconds > 0\n", optarg);
+            /* DBL_TRUE_MIN, the smallest double above 0: "> 0" */
+            if (bench_cli_number(PROG, "--duration", optarg, DBL_TRUE_MIN, INFINITY,
+                                 "must be a number of seconds > 0", &o->duration_s) < 0)
                 return -1;
-            }
             break;
         case 'h':
             return 1;

@@ -59,16 +59,13 @@ static void usage(FILE *out)
             BENCH_DEFAULT_DBC);
 }
 
+/* A seconds option: a number from @lo to 1e9. */
 static int num(const char *opt, const char *arg, double lo, double *v)
 {
-    char *end;
+    char what[64];
 
-    *v = strtod(arg, &end);
-    if (*end || end == arg || !(*v >= lo) || *v > 1e9) {
-        fprintf(stderr, "ecbs-plot: %s %s: a number >= %g expected\n", opt, arg, lo);
-        return -1;
-    }
-    return 0;
+    snprintf(what, sizeof(what), "a number >= %g expected", lo);
+    return bench_cli_number("ecbs-plot", opt, arg, lo, 1e9, what, v);
 }
 
 enum { OPT_FROM = 256, OPT_TO, OPT_SIZE, OPT_EVERY, OPT_WINDOW, OPT_DURATION };

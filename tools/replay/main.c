@@ -14,6 +14,7 @@
 #include "replay_play.h"
 #include "replay_report.h"
 
+#define PROG          "ecbs-replay"
 #define EXIT_DIVERGED 1
 #define EXIT_USAGE    BENCH_EXIT_USAGE
 
@@ -82,7 +83,7 @@ static int parse(cli_t *c, int argc, char **argv)
         { "version", no_argument, NULL, 'V' },
         { NULL, 0, NULL, 0 },
     };
-    char *end;
+    unsigned long v;
     int o;
 
     memset(c, 0, sizeof(*c));
@@ -107,25 +108,17 @@ static int parse(cli_t *c, int argc, char **argv)
         case OPT_REALTIME:
             c->r.timing = REPLAY_REALTIME;
             break;
-        case OPT_TOLERANCE: {
-            unsigned long v = strtoul(optarg, &end, 10);
-            if (*end || end == optarg || v > 1000000) {
-                fprintf(stderr, "ecbs-replay: --tolerance %s: a number of resolution steps, 0..1000000\n",
-                        optarg);
+        case OPT_TOLERANCE:
+            if (bench_cli_count(PROG, "--tolerance", optarg, 0, 1000000,
+                                "a number of resolution steps, 0..1000000", &v) < 0)
                 return -1;
-            }
             c->r.tolerance_lsb = (unsigned)v;
             break;
-        }
-        case 'n': {
-            unsigned long v = strtoul(optarg, &end, 10);
-            if (*end || end == optarg || v < 1 || v > 100000) {
-                fprintf(stderr, "ecbs-replay: --list %s: 1..100000\n", optarg);
+        case 'n':
+            if (bench_cli_count(PROG, "--list", optarg, 1, 100000, "1..100000", &v) < 0)
                 return -1;
-            }
             c->list = v;
             break;
-        }
         case 'j':
             c->json = 1;
             break;
@@ -136,11 +129,8 @@ static int parse(cli_t *c, int argc, char **argv)
             c->p.e2e = true;
             break;
         case 'S':
-            c->p.speed = strtod(optarg, &end);
-            if (*end || end == optarg || !(c->p.speed >= 0.0) || c->p.speed > 1e6) {
-                fprintf(stderr, "ecbs-replay: --speed %s: a number >= 0\n", optarg);
+            if (bench_cli_number(PROG, "--speed", optarg, 0.0, 1e6, "a number >= 0", &c->p.speed) < 0)
                 return -1;
-            }
             break;
         case OPT_FROM:
             if (parse_from(&c->p, optarg) < 0) {
