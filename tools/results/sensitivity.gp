@@ -1,10 +1,10 @@
 # sensitivity.gp - how the loss-aware gain over the paper allocation moves
-# when each machine parameter moves -30 % and +30 % (urban-physical).
-# gnuplot -e "data='sensitivity.csv'; out='sensitivity.png'; base=GAIN" (written by page.sh)
+# when each machine parameter moves -30 % and +30 % (RUNS: the cycle they ran).
+# gnuplot -e "data='sensitivity.csv'; out='sensitivity.png'; base=GAIN; runs='RUNS'" (written by page.sh)
 set terminal pngcairo size 1000,560 noenhanced font "sans,11" linewidth 1.2
 set output out
 set datafile separator ","
-set title sprintf("Loss-aware vs paper allocation, urban-physical: the gain with one parameter at -30 %% / +30 %% (as given: %+.1f %%)", base)
+set title sprintf("Loss-aware vs paper allocation, %s:\nthe gain with one parameter at -30 %% / +30 %% (as given: %+.1f %%)", runs, base)
 set style data histograms
 set style histogram clustered gap 1.5
 set style fill solid 0.85 border -1
