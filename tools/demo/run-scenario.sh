@@ -84,7 +84,9 @@ mkdir -p "$out" || exit 2
 base=$out/$name.$mode
 log=$base.log
 : >"$log"
-rm -f "$base.csv" "$base.json" "$base.bms.state"
+# The BMS starts from the scenario's SOC, as in ecbs-sim: no state file of an earlier run, nor the copy
+# before its last write (the BMS falls back to "<file>.prev" when the file is missing).
+rm -f "$base.csv" "$base.json" "$base.bms.state" "$base.bms.state.prev"
 
 pids=()
 names=()
