@@ -7,3 +7,4 @@ BENCH_SRCS := tools/bench/bench_sig.c tools/bench/bench_names.c tools/bench/benc
               tools/decode/candump_line.c tools/busload/busload.c
 CHECK_SRCS += tools/bench/bench_sig.c tools/bench/bench_names.c tools/bench/bench_log.c tools/bench/bench_cli.c
 $(eval $(call unit_test,test_bench_cli,tests/unit/test_bench_cli.c tools/bench/bench_cli.c))
+CHECK_SRCS += tests/unit/test_bench_cli.c
