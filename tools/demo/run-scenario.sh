@@ -84,9 +84,7 @@ mkdir -p "$out" || exit 2
 base=$out/$name.$mode
 log=$base.log
 : >"$log"
-# The BMS starts from the scenario's SOC, as in ecbs-sim: no state file of an earlier run, nor the copy
-# before its last write (the BMS falls back to "<file>.prev" when the file is missing).
-rm -f "$base.csv" "$base.json" "$base.bms.state" "$base.bms.state.prev"
+rm -f "$base.csv" "$base.json" "$base.bms.state" "$base.bms.state.prev" # a run starts from no saved SOC
 
 pids=()
 names=()
