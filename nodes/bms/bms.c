@@ -91,6 +91,7 @@ void bms_init(bms_t *s, const bms_cfg_t *cfg)
     ECBS_ASSERT(s != NULL && cfg != NULL);
     memset(s, 0, sizeof(*s));
     s->cfg = cfg;
+    startup_grace_init(&s->grace);
     s->cur_dsg = s->cur_chg = BMS_NONE;
     s->tgt_dsg = s->tgt_chg = BMS_NONE;
     for (int p = 0; p < BMS_PACKS; p++)
@@ -218,7 +219,8 @@ static unsigned pack_faults(const bms_pack_t *pk)
     return bits;
 }
 
-static void protect(bms_t *s, int p, uint64_t now_us)
+/* @sense_excused: the pack's sensing has never been received, within the start-up grace (no SENSE trip). */
+static void protect(bms_t *s, int p, bool sense_excused, uint64_t now_us)
 {
     const bms_cfg_t *c = s->cfg;
     const bms_pack_cfg_t *pc = &c->pack[p];
@@ -228,7 +230,7 @@ static void protect(bms_t *s, int p, uint64_t now_us)
                       m->switch_fb == ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_OPEN;
     const uint64_t rec = ms_us(c->fault_recover_ms);
 
-    latch_update(s, &pk->latch[K_SENSE], !pk->sense_ok, pk->sense_ok, pk->sense_ok && open,
+    latch_update(s, &pk->latch[K_SENSE], !pk->sense_ok && !sense_excused, pk->sense_ok, pk->sense_ok && open,
                  ms_us(c->sense_debounce_ms), ms_us(c->sense_recover_ms), false, now_us);
     if (!pk->sense_ok)
         return; /* nothing new to judge the other kinds by */
@@ -540,10 +542,14 @@ void bms_step(bms_t *s, const bms_in_t *in, uint64_t now_us, bms_out_t *out)
     s->swap_done = false;
 
     /* Sense. */
+    bool sense_excused[BMS_PACKS];
+
+    (void)startup_grace_step(&s->grace, now_us, c->startup_grace_ms);
     for (int p = 0; p < BMS_PACKS; p++) {
         bms_pack_t *pk = &s->pack[p];
 
         pk->sense_ok = sense_valid(&in->pack[p]);
+        sense_excused[p] = startup_grace_excused(&s->grace, (unsigned)p, in->pack[p].rx);
         if (pk->sense_ok)
             pk->last = in->pack[p];
     }
@@ -555,7 +561,7 @@ void bms_step(bms_t *s, const bms_in_t *in, uint64_t now_us, bms_out_t *out)
     count(s, dt_s, solar_A);
     for (int p = 0; p < BMS_PACKS; p++) {
         ocv_init(s, p, now_us);
-        protect(s, p, now_us);
+        protect(s, p, sense_excused[p], now_us);
     }
     if (!s->pref_set && s->pack[0].soc_valid && s->pack[1].soc_valid) {
         s->pref_dsg = s->pack[1].soc > s->pack[0].soc ? 1 : 0; /* the fuller pack drives first */

@@ -33,6 +33,7 @@
 
 #include "ecbs_msgs.h"
 #include "rx_status.h"
+#include "startup_grace.h"
 #include "vehicle.h"
 
 #define BMS_PACKS 2 /* index 0 = pack A, 1 = pack B */
@@ -121,6 +122,7 @@ typedef struct {
     double rest_ms;             /* ... for this long (OCV initialisation) */
     double soc_init_pct;        /* >= 0: without a valid state, start both packs here instead of OCV */
     double persist_interval_ms; /* bms_out_t.persist_now this often */
+    double startup_grace_ms;    /* a pack's sensing never received yet is not a fault before this */
 } bms_cfg_t;
 
 /* PLANT_PackSense, one pack. */
@@ -221,6 +223,7 @@ typedef struct {
     const bms_cfg_t *cfg; /* not owned; must outlive the state */
     bool started;
     uint64_t prev_us;
+    startup_grace_t grace; /* from the first step; input p: pack p's PLANT_PackSense */
     bms_pack_t pack[BMS_PACKS];
     int pref_dsg;         /* discharge pack when both are healthy */
     int cur_dsg, cur_chg; /* the configuration in service (BMS_NONE when none) */

@@ -12,6 +12,7 @@
 
 #include "bms.h"
 #include "errmsg.h"
+#include "startup_grace.h"
 
 #define GEN_ROW(nm, field, dflt, lo, hi, lo_open, hlp)                                            \
     {                                                                                             \
@@ -98,6 +99,7 @@ const param_def_t bms_param_defs[] = {
             "a latched fault clears after its condition has been clear (pack open) this long, ms"),
     GEN_ROW("sense_recover_ms", sense_recover_ms, 500, 0, 3600000, false,
             "a SENSE fault clears after valid sensing for this long, ms"),
+    STARTUP_GRACE_ROW("bms", bms_cfg_t),
     INT_ROW("fault_max_recoveries", fault_max_recoveries, 3, 0, 1000,
             "recoveries per fault kind and pack before it stays latched until restart"),
     INT_ROW("cells_series", cells_series, 20, 1, 1000,

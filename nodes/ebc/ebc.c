@@ -11,6 +11,9 @@
 #include "ecbs_assert.h"
 #include "physics.h"
 
+/* The inputs the start-up grace follows (common/startup_grace.h). */
+enum { EBC_IN_RIDER, EBC_IN_WHEEL, EBC_IN_GEN, EBC_IN_BMS };
+
 /* Brake levels behind the braking modes. */
 enum { LVL_NONE = 0, LVL_LIGHT = 1, LVL_MEDIUM = 2, LVL_EMERGENCY = 3 };
 
@@ -55,6 +58,7 @@ void ebc_init(ebc_t *s, const ebc_cfg_t *cfg)
     ECBS_ASSERT(s != NULL && cfg != NULL);
     memset(s, 0, sizeof(*s));
     s->cfg = cfg;
+    startup_grace_init(&s->grace);
     s->mode = ECBS_EBC_BRAKE_CMD_MODE_CRUISING;
     s->slip_ceiling_Nm =
         cfg->single_motor_baseline ? cfg->rear_regen_torque_max_Nm : cfg->regen_torque_max_Nm;
@@ -62,13 +66,13 @@ void ebc_init(ebc_t *s, const ebc_cfg_t *cfg)
 }
 
 /*
- * One latch: a fault latches when its input goes bad (or stays unseen past the
- * start-up grace) and clears only after the input has been healthy for
- * fault_recover_ms with the lever released, so regen never comes back in the
- * middle of a stop.
+ * One latch: a fault latches when its input goes bad (unless @excused: never
+ * received yet, within the start-up grace, common/startup_grace.h) and clears
+ * only after the input has been healthy for fault_recover_ms with the lever
+ * released, so regen never comes back in the middle of a stop.
  */
-static void latch_update(ebc_t *s, ecbs_ebc_heartbeat_fault_code_t kind, bool ok, bool released,
-                         bool in_grace, uint64_t now_us)
+static void latch_update(ebc_t *s, ecbs_ebc_heartbeat_fault_code_t kind, bool ok, bool released, bool excused,
+                         uint64_t now_us)
 {
     ebc_latch_t *l = &s->latch[kind];
 
@@ -79,7 +83,7 @@ static void latch_update(ebc_t *s, ecbs_ebc_heartbeat_fault_code_t kind, bool ok
         l->seen_ok = true;
     } else {
         l->healthy = false;
-        if (!l->latched && (l->seen_ok || !in_grace)) {
+        if (!l->latched && !excused) {
             l->latched = true;
             sat_inc(&s->fault_counts[kind]);
             sat_inc(&s->fault_total);
@@ -319,14 +323,13 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
     memset(out, 0, sizeof(*out));
     if (!s->started) {
         s->started = true;
-        s->start_us = now_us;
         s->prev_us = now_us;
     }
     ECBS_ASSERT(now_us >= s->prev_us);
     if (now_us < s->prev_us) /* with NDEBUG: never run time backwards */
         now_us = s->prev_us;
     double dt_s = (double)(now_us - s->prev_us) * 1e-6;
-    bool in_grace = !elapsed(now_us, s->start_us, c->startup_grace_ms);
+    (void)startup_grace_step(&s->grace, now_us, c->startup_grace_ms);
 
     /* ---- input plausibility ---- */
     bool rider_ok = in->rider_rx == RX_OK && finite_in(in->throttle_pct, 0.0, 100.0 + LEVER_RANGE_SLACK_pct);
@@ -381,16 +384,16 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
     /* ---- fault latches ---- */
     /* The grace covers only inputs not received yet: a frame with a bad value is a fault at once. */
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_TIMEOUT, rider_ok, released,
-                 in_grace && in->rider_rx != RX_OK, now_us);
+                 startup_grace_excused(&s->grace, EBC_IN_RIDER, in->rider_rx), now_us);
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_MISMATCH, !rider_ok || (lever_valid && lever_agree),
                  released, false, now_us);
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_SENSOR_TIMEOUT, wheel_ok, released,
-                 in_grace && in->wheel_rx != RX_OK, now_us);
+                 startup_grace_excused(&s->grace, EBC_IN_WHEEL, in->wheel_rx), now_us);
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_GEN_TIMEOUT, gen_ok, released,
-                 in_grace && in->gen_rx != RX_OK, now_us);
+                 startup_grace_excused(&s->grace, EBC_IN_GEN, in->gen_rx), now_us);
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_GEN_FAULT, gen_healthy, released, false, now_us);
     latch_update(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_BMS_TIMEOUT, bms_ok, released,
-                 in_grace && in->bms_rx != RX_OK, now_us);
+                 startup_grace_excused(&s->grace, EBC_IN_BMS, in->bms_rx), now_us);
     bool lever_fault = active(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_TIMEOUT) ||
                        active(s, ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_MISMATCH);
 

@@ -24,6 +24,7 @@
 
 #include "ecbs_msgs.h"
 #include "rx_status.h"
+#include "startup_grace.h"
 #include "vehicle.h"
 
 /* [ebc] allocation: how braking is split between the machines and the hydraulic brake. */
@@ -106,7 +107,7 @@ typedef struct {
     double slip_learn_hold_ms;    /* ... for this long after the last slip, then goes on to the max */
     /* [ebc] faults */
     double fault_recover_ms; /* healthy this long (and lever released) to clear a fault */
-    double startup_grace_ms; /* an input not seen yet is not a fault before this */
+    double startup_grace_ms; /* an input never received yet is no fault before this */
     /* [ebc] event-triggered command */
     double event_delta_pct;  /* lever change that sends EBC_BrakeCmd at once */
     double event_min_gap_ms; /* at most one event frame per this interval */
@@ -176,7 +177,8 @@ typedef struct {
 typedef struct {
     const ebc_cfg_t *cfg; /* not owned; must outlive the state */
     bool started;
-    uint64_t start_us, prev_us;
+    uint64_t prev_us;
+    startup_grace_t grace; /* from the first step: inputs never received yet are no fault */
     /* lever */
     double lever_filt_pct;
     double lever_prev_pct; /* raw, for the rate */

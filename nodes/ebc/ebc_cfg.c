@@ -11,6 +11,7 @@
 #include "ebc.h"
 #include "errmsg.h"
 #include "params.h"
+#include "startup_grace.h"
 #include "vehicle.h"
 
 #define ROW(key, def, lo, hi, lo_open, hi_open, help)                                                        \
@@ -64,7 +65,7 @@ const param_def_t ebc_param_defs[] = {
         "how long that ceiling holds after the last slip, ms"),
     ROW(fault_recover_ms, 500.0, 0.0, 60000.0, false, false,
         "healthy time (lever released) to clear a fault, ms"),
-    ROW(startup_grace_ms, 1000.0, 0.0, 60000.0, false, false, "an input not seen yet is no fault before, ms"),
+    STARTUP_GRACE_ROW("ebc", ebc_cfg_t),
     ROW(event_delta_pct, 1.0, 0.0, 100.0, true, false, "lever change that sends EBC_BrakeCmd at once, %"),
     ROW(event_min_gap_ms, 5.0, 0.0, 100.0, false, false, "minimum gap between event frames, ms"),
     { "ebc", "single_motor_baseline", PARAM_BOOL, offsetof(ebc_cfg_t, single_motor_baseline), 0.0, 0.0, 1.0,

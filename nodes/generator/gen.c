@@ -96,6 +96,7 @@ void gen_init(gen_t *s, const gen_cfg_t *cfg)
     ECBS_ASSERT(cfg->veh.kt_Nm_per_A > 0.0);
     *s = (gen_t){ 0 };
     s->cfg = *cfg;
+    startup_grace_init(&s->grace);
     s->state = ECBS_GEN_STATUS_STATE_IDLE;
 }
 
@@ -128,6 +129,9 @@ static bool bms_plausible(const gen_in_t *in)
     return isfinite(in->charge_current_limit_A) && in->charge_current_limit_A >= 0.0 &&
            isfinite(in->charge_voltage_max_V) && in->charge_voltage_max_V >= 0.0;
 }
+
+/* The inputs the start-up grace follows (common/startup_grace.h). */
+enum { GEN_IN_CMD, GEN_IN_SENSE, GEN_IN_BMS };
 
 /* Move @from toward @to by at most @step. */
 static double slew(double from, double to, double step)
@@ -191,21 +195,32 @@ void gen_step(gen_t *s, const gen_in_t *in, uint64_t now_us, gen_out_t *out)
     uint64_t dt_us = s->started ? now_us - s->last_us : 0;
     double dt_s = (double)dt_us / 1e6;
 
-    /* Sources. An invalid command is treated like a lost one: its mode and torque mean nothing. */
+    /*
+     * Sources. An invalid command is treated like a lost one: its mode and
+     * torque mean nothing. A source never received yet, within the start-up
+     * grace, gets the same reaction without the fault (only its absence is
+     * excused: a frame with a bad value is a fault at once).
+     */
+    (void)startup_grace_step(&s->grace, now_us, c->startup_grace_ms);
     bool cmd_ok = false;
-    if (in->cmd_rx != RX_OK)
-        faults |= GEN_FAULT_CMD_LOST;
-    else if (!cmd_plausible(in))
+    bool cmd_excused = startup_grace_excused(&s->grace, GEN_IN_CMD, in->cmd_rx);
+    if (in->cmd_rx != RX_OK) {
+        if (!cmd_excused)
+            faults |= GEN_FAULT_CMD_LOST;
+    } else if (!cmd_plausible(in)) {
         faults |= GEN_FAULT_CMD_INVALID;
-    else
+    } else {
         cmd_ok = true;
+    }
 
     bool sense_ok = in->sense_rx == RX_OK && sense_plausible(in);
-    if (!sense_ok)
+    bool sense_excused = startup_grace_excused(&s->grace, GEN_IN_SENSE, in->sense_rx);
+    if (!sense_ok && !sense_excused)
         faults |= GEN_FAULT_SENSE_LOST;
 
     bool bms_ok = in->bms_rx == RX_OK && bms_plausible(in);
-    if (!bms_ok)
+    bool bms_excused = startup_grace_excused(&s->grace, GEN_IN_BMS, in->bms_rx);
+    if (!bms_ok && !bms_excused)
         faults |= GEN_FAULT_BMS_LOST;
 
     double omega = sense_ok ? rpm_to_rad_per_s(in->rotor_speed_rpm) : 0.0;
@@ -284,6 +299,9 @@ void gen_step(gen_t *s, const gen_in_t *in, uint64_t now_us, gen_out_t *out)
     if (in_fault) {
         sp = 0.0;
         state = ECBS_GEN_STATUS_STATE_FAULT;
+    } else if (!sense_ok) {
+        sp = 0.0; /* only within the start-up grace (else SENSE_LOST is FAULT): the stage stays off */
+        state = ECBS_GEN_STATUS_STATE_IDLE;
     } else if (sp > 0.0) {
         state = ECBS_GEN_STATUS_STATE_REGENERATING; /* also while a release or a ramp brings it down */
     } else if (ramp) {

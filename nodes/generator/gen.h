@@ -30,13 +30,15 @@
 #include "ecbs_msgs.h"
 #include "params.h"
 #include "rx_status.h"
+#include "startup_grace.h"
 #include "vehicle.h"
 
 /*
  * The operating modes (EBC_BrakeCmd.Mode, the paper's Table II) and this
  * node's states (GEN_Status.State) are the DBC's VAL_ tables, used as they
  * are: ECBS_EBC_BRAKE_CMD_MODE_* and ECBS_GEN_STATUS_STATE_* (ecbs_msgs.h).
- * States: IDLE in acceleration (stage off, no torque); STANDBY when cruising
+ * States: IDLE in acceleration or, within the start-up grace, while the
+ * sensed values have never arrived (stage off, no torque); STANDBY when cruising
  * or after a command loss (armed, zero torque); REGENERATING while braking or
  * ramping a setpoint down; FAULT with the stage off (sensing lost,
  * over-temperature cut, over-current).
@@ -79,6 +81,7 @@ typedef struct {
     double cmd_loss_ramp_ms;     /* command lost/invalid: setpoint reaches zero within this */
     double fault_recover_ms;     /* FAULT is left after its causes have been clear this long */
     double bms_lost_charge_A;    /* charge acceptance assumed while BMS_Limits is lost */
+    double startup_grace_ms;     /* an input never received yet is no fault before this */
 } gen_cfg_t;
 
 /* [generator] section rows over gen_cfg_t (gen_cfg.c). The [vehicle] rows are vehicle_param_defs over .veh.
@@ -147,6 +150,7 @@ typedef struct {
 
     bool started; /* a step has run, last_us is valid */
     uint64_t last_us;
+    startup_grace_t grace; /* from the first step: inputs never received yet are no fault */
 
     bool ramping; /* command lost/invalid/EBC FAULT: ramp from ramp_from_A at ramp_start_us */
     double ramp_from_A;

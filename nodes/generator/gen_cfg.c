@@ -11,6 +11,7 @@
 
 #include "errmsg.h"
 #include "gen.h"
+#include "startup_grace.h"
 
 #define ROW(name, def, lo, hi, lo_open, hi_open, help)                                             \
     {                                                                                              \
@@ -43,6 +44,7 @@ const param_def_t gen_param_defs[] = {
         "FAULT is left after its causes have been clear this long, ms"),
     ROW(bms_lost_charge_A, 0.0, 0.0, 300.0, false, false,
         "charge acceptance assumed while BMS_Limits is lost, A (0: no regen)"),
+    STARTUP_GRACE_ROW("generator", gen_cfg_t),
 };
 
 const size_t gen_param_count = sizeof(gen_param_defs) / sizeof(gen_param_defs[0]);

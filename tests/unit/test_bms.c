@@ -827,6 +827,62 @@ static void test_sense_loss(void **state)
     assert_int_equal(f.out.discharge_pack, BMS_NONE);
 }
 
+/*
+ * The start-up grace (startup_grace_ms, 1000 ms from the first step). Cases: no PLANT_PackSense at all:
+ * INIT with no fault and zero limits for the whole grace; SENSE latches on both packs 100 ms (the debounce)
+ * after it ends, heartbeat FAULT. Pack A's sensing at 600 ms, B's never: no fault before 1100 ms, then B
+ * isolated for SENSE alone (SENSE_TIMEOUT). Both at 900 ms: no fault, RUNNING. Sensing seen then lost
+ * within the grace: the normal debounce, SENSE at 100 ms.
+ */
+static void test_startup_grace(void **state)
+{
+    (void)state;
+    fx_t f;
+
+    fx_socs(&f, 0.60, 0.50);
+    f.rx[A] = f.rx[B] = RX_TIMEOUT;
+    fx_restore(&f, A);
+    fx_run_ms(&f, 1090); /* steps at 0 .. 1080 ms */
+    assert_int_equal(f.out.fault_count, 0);
+    assert_int_equal(f.out.hb_state, ECBS_BMS_HEARTBEAT_STATE_INIT);
+    assert_true(f.out.charge_current_limit_A == 0.0 && f.out.discharge_current_limit_A == 0.0);
+    fx_run_ms(&f, 20); /* 1090, 1100 ms: the debounce after the grace is over */
+    assert_int_equal(f.out.pack[A].faults, BMS_F_SENSE);
+    assert_int_equal(f.out.pack[B].faults, BMS_F_SENSE);
+    assert_int_equal(f.out.hb_state, ECBS_BMS_HEARTBEAT_STATE_FAULT);
+    assert_int_equal(f.out.fault_count, 2);
+
+    fx_socs(&f, 0.60, 0.50);
+    f.rx[A] = f.rx[B] = RX_TIMEOUT;
+    fx_restore(&f, A);
+    fx_run_ms(&f, 600);
+    f.rx[A] = RX_OK;
+    fx_run_ms(&f, 490); /* to 1080 ms */
+    assert_int_equal(f.out.fault_count, 0);
+    fx_run_ms(&f, 200);
+    assert_int_equal(f.out.pack[A].faults, 0);
+    assert_int_equal(f.out.pack[B].faults, BMS_F_SENSE);
+    assert_int_equal(f.out.fault_code, ECBS_BMS_HEARTBEAT_FAULT_CODE_SENSE_TIMEOUT);
+
+    fx_socs(&f, 0.60, 0.50);
+    f.rx[A] = f.rx[B] = RX_TIMEOUT;
+    fx_restore(&f, A);
+    fx_run_ms(&f, 900);
+    f.rx[A] = f.rx[B] = RX_OK;
+    fx_run_ms(&f, 2000);
+    assert_int_equal(f.out.fault_count, 0);
+    assert_int_equal(f.out.hb_state, ECBS_BMS_HEARTBEAT_STATE_RUNNING);
+
+    fx_socs(&f, 0.60, 0.50);
+    fx_restore(&f, A);
+    fx_run_ms(&f, 50);
+    f.rx[B] = RX_TIMEOUT;
+    fx_run_ms(&f, 90);
+    assert_int_equal(f.out.pack[B].faults, 0);
+    fx_run_ms(&f, 20);
+    assert_int_equal(f.out.pack[B].faults, BMS_F_SENSE);
+}
+
 /* Run @ms step by step; every DEGRADED or FAULT heartbeat must name a fault code. Return: DEGRADED steps. */
 static int fx_run_named_ms(fx_t *f, double ms)
 {
@@ -1045,6 +1101,7 @@ int main(void)
         cmocka_unit_test(test_protection),
         cmocka_unit_test(test_lockout_and_charge_pack_fault),
         cmocka_unit_test(test_sense_loss),
+        cmocka_unit_test(test_startup_grace),
         cmocka_unit_test(test_degraded_names_cause),
         cmocka_unit_test(test_nan_measurement),
         cmocka_unit_test(test_fallback),

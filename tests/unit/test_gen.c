@@ -314,6 +314,7 @@ static void test_limit_bms(void **state)
 
     c.bms_lost_charge_A = 20.0;
     rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
+    step(&r); /* received once: its loss is a fault at once, start-up grace or not */
     r.in.bms_rx = RX_ERROR;
     steps(&r, 2);
     assert_float_equal(r.out.phase_current_setpoint_A, 119.834, 1e-3);
@@ -702,6 +703,7 @@ static void test_clock_backwards(void **state)
     rig_t r;
     rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 50.0, RPM_OMEGA_31_4);
     r.in.bus_current_A = 50.0;
+    step(&r); /* sensing received once: its loss is SENSE_LOST at once */
     r.in.sense_rx = RX_TIMEOUT;
     step(&r);
     r.in.sense_rx = RX_OK;
@@ -715,22 +717,69 @@ static void test_clock_backwards(void **state)
     assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
 }
 
-/* Cases: before any frame (all sources timed out) the node is in FAULT, power stage off, all loss bits set.
+/*
+ * Cases: start-up with no frame yet (all sources RX_TIMEOUT): within the
+ * start-up grace (1000 ms from the first step) no fault bit, no fault event,
+ * state IDLE with the power stage off and setpoint 0; the step at 1000 ms has
+ * all three loss bits, FAULT (SENSE_LOST), three events. A source that comes
+ * within the grace and goes again is lost at once, the others keep their
+ * grace; sources that arrive within the grace: no fault at all.
  */
-static void test_startup_without_frames(void **state)
+static void test_startup_grace(void **state)
 {
     (void)state;
     gen_cfg_t c = defaults();
     rig_t r;
-    rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_ACCELERATION, 0.0, 0.0);
-    r.in.cmd_rx = RX_TIMEOUT;
-    r.in.sense_rx = RX_TIMEOUT;
-    r.in.bms_rx = RX_TIMEOUT;
-    step(&r);
+    rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
+    r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_TIMEOUT;
+    steps(&r, 100); /* 0 .. 990 ms after the first step */
+    assert_int_equal(r.out.faults, 0);
+    assert_int_equal(r.g.fault_count, 0);
+    assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_IDLE);
+    assert_false(r.out.enable);
+    assert_float_equal(r.out.phase_current_setpoint_A, 0.0, 0.0);
+    assert_float_equal(r.out.torque_available_Nm, 0.0, 0.0);
+    step(&r); /* 1000 ms: a source that never came is a fault */
     assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
     assert_false(r.out.enable);
     assert_int_equal(r.out.faults, GEN_FAULT_CMD_LOST | GEN_FAULT_SENSE_LOST | GEN_FAULT_BMS_LOST);
     assert_int_equal(r.g.fault_count, 3);
+
+    /* The sensing and the command within the grace, the sensing lost again: SENSE_LOST at once, BMS still
+       excused; the command follows, no regen without the BMS's limits (bms_lost_charge_A = 0). */
+    rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
+    r.in.bms_rx = RX_TIMEOUT;
+    steps(&r, 10);
+    assert_int_equal(r.out.faults, 0);
+    assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_REGENERATING);
+    assert_float_equal(r.out.phase_current_setpoint_A, 0.0, EPS);
+    r.in.sense_rx = RX_TIMEOUT;
+    step(&r);
+    assert_int_equal(r.out.faults, GEN_FAULT_SENSE_LOST);
+    assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
+
+    /* Every source within the grace, at 500 ms: no fault, then regenerating on the BMS's limits. */
+    rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
+    r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_TIMEOUT;
+    steps(&r, 50);
+    r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_OK;
+    steps(&r, 200);
+    assert_int_equal(r.g.fault_count, 0);
+    assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_REGENERATING);
+    assert_float_equal(r.out.phase_current_setpoint_A, 160.0, EPS);
+
+    /* A frame with bad values is no absence: an implausible command is a fault at once, grace or not. */
+    rig_init(&r, &c, 99, 80.0, RPM_OMEGA_31_4);
+    step(&r);
+    assert_int_equal(r.out.faults, GEN_FAULT_CMD_INVALID);
+
+    /* startup_grace_ms = 0: the old behaviour, every missing source a fault at the first step. */
+    c.startup_grace_ms = 0.0;
+    rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_ACCELERATION, 0.0, 0.0);
+    r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_TIMEOUT;
+    step(&r);
+    assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
+    assert_int_equal(r.out.faults, GEN_FAULT_CMD_LOST | GEN_FAULT_SENSE_LOST | GEN_FAULT_BMS_LOST);
 }
 
 int main(void)
@@ -754,7 +803,7 @@ int main(void)
         cmocka_unit_test(test_sense_lost_and_overcurrent),
         cmocka_unit_test(test_recovery_hold_names_cause),
         cmocka_unit_test(test_status_and_energy),
-        cmocka_unit_test(test_startup_without_frames),
+        cmocka_unit_test(test_startup_grace),
         cmocka_unit_test(test_clock_backwards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -504,6 +504,7 @@ static void test_status_fault_bits(void **state)
     struct can_frame f[8];
     uint64_t t = T0_us;
     uint8_t k = 0;
+    g.cfg.startup_grace_ms = 0.0;    /* no start-up grace: sensing never received is lost */
     for (; k < 3; k++, t += 10000) { /* sensing lost from the start: FAULT */
         rx_frame(&io, brake_cmd(ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 50.0, k), t);
         rx_frame(&io, bms_limits(60.0, k), t);
