@@ -34,7 +34,7 @@
 #define STARTUP_GRACE_INPUTS 32 /* inputs one grace can follow (bits of seen) */
 
 /* The config row of a node's section: `startup_grace_ms`, a double field of the same name in @type. */
-#define STARTUP_GRACE_DEFAULT_ms 1000.0
+#define STARTUP_GRACE_DEFAULT_ms 2000.0
 #define STARTUP_GRACE_HELP       "an input never received yet is no fault before this (from the first step), ms"
 #define STARTUP_GRACE_ROW(section, type)                                               \
     {                                                                                  \

@@ -21,7 +21,8 @@
 #      "checksum", the daemon survives, initialises from OCV (B 80 % again),
 #      runs and acks.
 #   4  real time (no --lockstep) with no plant: BMS_Limits at about 100 /s, all
-#      zero, heartbeat INIT, then FAULT/BOTH_PACKS once SENSE latches; SIGTERM exits 0 and, as no SOC was
+#      zero, heartbeat INIT, then FAULT/BOTH_PACKS once SENSE latches (the start-up grace, 2 s, and the
+#      sense debounce after it: a plant that never comes is detected); SIGTERM exits 0 and, as no SOC was
 #      ever known (no state file, no sensing), writes no state file.
 #   plus: a cross-parameter configuration error exits 2 naming the key; every
 #   BMS frame passes the decoder's E2E check.
@@ -245,7 +246,7 @@ bus_from=$(($(wc -l <"$tmp/bus.log") + 1))
 "$BMS" -i "$IF" --state-file "$tmp/none.state" 2>"$tmp/run4.err" &
 BMS_PID=$!
 pids+=("$BMS_PID")
-sleep 2
+sleep 3 # past the 2 s start-up grace and the 100 ms sense debounce after it
 kill -TERM "$BMS_PID"
 wait "$BMS_PID" || fail "ecbs-bms run 4 (real time) did not exit 0"
 j=$(decode "$bus_from")

@@ -828,10 +828,10 @@ static void test_sense_loss(void **state)
 }
 
 /*
- * The start-up grace (startup_grace_ms, 1000 ms from the first step). Cases: no PLANT_PackSense at all:
+ * The start-up grace (startup_grace_ms, 2000 ms from the first step). Cases: no PLANT_PackSense at all:
  * INIT with no fault and zero limits for the whole grace; SENSE latches on both packs 100 ms (the debounce)
- * after it ends, heartbeat FAULT. Pack A's sensing at 600 ms, B's never: no fault before 1100 ms, then B
- * isolated for SENSE alone (SENSE_TIMEOUT). Both at 900 ms: no fault, RUNNING. Sensing seen then lost
+ * after it ends, heartbeat FAULT. Pack A's sensing at 1600 ms, B's never: no fault before 2100 ms, then B
+ * isolated for SENSE alone (SENSE_TIMEOUT). Both at 1900 ms: no fault, RUNNING. Sensing seen then lost
  * within the grace: the normal debounce, SENSE at 100 ms.
  */
 static void test_startup_grace(void **state)
@@ -842,11 +842,11 @@ static void test_startup_grace(void **state)
     fx_socs(&f, 0.60, 0.50);
     f.rx[A] = f.rx[B] = RX_TIMEOUT;
     fx_restore(&f, A);
-    fx_run_ms(&f, 1090); /* steps at 0 .. 1080 ms */
+    fx_run_ms(&f, 2090); /* steps at 0 .. 2080 ms */
     assert_int_equal(f.out.fault_count, 0);
     assert_int_equal(f.out.hb_state, ECBS_BMS_HEARTBEAT_STATE_INIT);
     assert_true(f.out.charge_current_limit_A == 0.0 && f.out.discharge_current_limit_A == 0.0);
-    fx_run_ms(&f, 20); /* 1090, 1100 ms: the debounce after the grace is over */
+    fx_run_ms(&f, 20); /* 2090, 2100 ms: the debounce after the grace is over */
     assert_int_equal(f.out.pack[A].faults, BMS_F_SENSE);
     assert_int_equal(f.out.pack[B].faults, BMS_F_SENSE);
     assert_int_equal(f.out.hb_state, ECBS_BMS_HEARTBEAT_STATE_FAULT);
@@ -855,9 +855,9 @@ static void test_startup_grace(void **state)
     fx_socs(&f, 0.60, 0.50);
     f.rx[A] = f.rx[B] = RX_TIMEOUT;
     fx_restore(&f, A);
-    fx_run_ms(&f, 600);
+    fx_run_ms(&f, 1600);
     f.rx[A] = RX_OK;
-    fx_run_ms(&f, 490); /* to 1080 ms */
+    fx_run_ms(&f, 490); /* to 2080 ms */
     assert_int_equal(f.out.fault_count, 0);
     fx_run_ms(&f, 200);
     assert_int_equal(f.out.pack[A].faults, 0);
@@ -867,7 +867,7 @@ static void test_startup_grace(void **state)
     fx_socs(&f, 0.60, 0.50);
     f.rx[A] = f.rx[B] = RX_TIMEOUT;
     fx_restore(&f, A);
-    fx_run_ms(&f, 900);
+    fx_run_ms(&f, 1900);
     f.rx[A] = f.rx[B] = RX_OK;
     fx_run_ms(&f, 2000);
     assert_int_equal(f.out.fault_count, 0);

@@ -897,7 +897,7 @@ static void test_safe_wheel_lost(void **state)
 
 /*
  * Cases: start-up - nothing received: heartbeat INIT and no fault counted
- * during the 1 s grace, regen 0; at 1 s four faults latch (lever, wheel,
+ * during the 2 s grace, regen 0; at 2 s four faults latch (lever, wheel,
  * generator, BMS), code LEVER_LOST first, FAULT. Inputs that arrive within
  * the grace: RUNNING with no fault.
  */
@@ -906,11 +906,11 @@ static void test_startup_grace(void **state)
     (void)state;
     fx_t f;
     fx_start_silent(&f);
-    run(&f, 99); /* 990 ms */
+    run(&f, 199); /* 1990 ms */
     assert_int_equal(f.out.hb_state, ECBS_EBC_HEARTBEAT_STATE_INIT);
     assert_int_equal(f.out.fault_count, 0);
     assert_float_equal(f.out.regen_torque_req_Nm, 0.0, 0.0);
-    run(&f, 1); /* 1000 ms */
+    run(&f, 1); /* 2000 ms */
     assert_int_equal(f.out.fault_count, 4);
     assert_int_equal(f.out.fault_code, ECBS_EBC_HEARTBEAT_FAULT_CODE_LEVER_TIMEOUT);
     assert_int_equal(f.out.hb_state, ECBS_EBC_HEARTBEAT_STATE_FAULT);

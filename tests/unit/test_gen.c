@@ -719,8 +719,8 @@ static void test_clock_backwards(void **state)
 
 /*
  * Cases: start-up with no frame yet (all sources RX_TIMEOUT): within the
- * start-up grace (1000 ms from the first step) no fault bit, no fault event,
- * state IDLE with the power stage off and setpoint 0; the step at 1000 ms has
+ * start-up grace (2000 ms from the first step) no fault bit, no fault event,
+ * state IDLE with the power stage off and setpoint 0; the step at 2000 ms has
  * all three loss bits, FAULT (SENSE_LOST), three events. A source that comes
  * within the grace and goes again is lost at once, the others keep their
  * grace; sources that arrive within the grace: no fault at all.
@@ -732,14 +732,14 @@ static void test_startup_grace(void **state)
     rig_t r;
     rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
     r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_TIMEOUT;
-    steps(&r, 100); /* 0 .. 990 ms after the first step */
+    steps(&r, 200); /* 0 .. 1990 ms after the first step */
     assert_int_equal(r.out.faults, 0);
     assert_int_equal(r.g.fault_count, 0);
     assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_IDLE);
     assert_false(r.out.enable);
     assert_float_equal(r.out.phase_current_setpoint_A, 0.0, 0.0);
     assert_float_equal(r.out.torque_available_Nm, 0.0, 0.0);
-    step(&r); /* 1000 ms: a source that never came is a fault */
+    step(&r); /* 2000 ms: a source that never came is a fault */
     assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
     assert_false(r.out.enable);
     assert_int_equal(r.out.faults, GEN_FAULT_CMD_LOST | GEN_FAULT_SENSE_LOST | GEN_FAULT_BMS_LOST);
@@ -758,10 +758,10 @@ static void test_startup_grace(void **state)
     assert_int_equal(r.out.faults, GEN_FAULT_SENSE_LOST);
     assert_int_equal(r.out.state, ECBS_GEN_STATUS_STATE_FAULT);
 
-    /* Every source within the grace, at 500 ms: no fault, then regenerating on the BMS's limits. */
+    /* Every source within the grace, at 1500 ms: no fault, then regenerating on the BMS's limits. */
     rig_init(&r, &c, ECBS_EBC_BRAKE_CMD_MODE_MEDIUM_BRAKING, 80.0, RPM_OMEGA_31_4);
     r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_TIMEOUT;
-    steps(&r, 50);
+    steps(&r, 150);
     r.in.cmd_rx = r.in.sense_rx = r.in.bms_rx = RX_OK;
     steps(&r, 200);
     assert_int_equal(r.g.fault_count, 0);

@@ -4,7 +4,7 @@
  * the grace and a fault after it; an input seen once is never excused again;
  * the grace runs from the first step, not from time zero.
  *
- * Scripted steps every 10 ms, no bus. The grace is the default, 1000 ms.
+ * Scripted steps every 10 ms, no bus. The grace is 1000 ms here (the default, 2000 ms, in the row test).
  */
 #include <errno.h>
 #include <setjmp.h>
@@ -126,7 +126,8 @@ static void test_param_row(void **state)
     (void)state;
 
     params_defaults(defs, 1, &c);
-    assert_true(c.startup_grace_ms == 1000.0);
+    assert_true(c.startup_grace_ms == STARTUP_GRACE_DEFAULT_ms);
+    assert_true(c.startup_grace_ms == 2000.0);
     assert_string_equal(defs[0].name, "startup_grace_ms");
     assert_int_equal(params_set(defs, 1, &c, "startup_grace_ms=2500", err, sizeof err), 0);
     assert_true(c.startup_grace_ms == 2500.0);
