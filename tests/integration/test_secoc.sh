@@ -43,9 +43,11 @@ echo "ok: secured ecbs-sim stop20: trace equal to the unsecured ecbs-sim's, $(gr
 
 # (1) and (2): two secured lockstep runs, the first one recorded
 for run in 1 2; do
+    before=$(can_receivers "$IF")
     candump -L -r 4194304 "$IF" >"$tmp/dump$run.log" 2>/dev/null &
     cd_pid=$!
-    sleep 0.3
+    # bound before the run starts: under UML candump can take longer than a fixed pause to come up
+    wait_receiver "$IF" "$before" 10 || fail "run $run: candump did not bind on $IF within 10 s"
     tools/demo/run-scenario.sh "${sec[@]}" stop20 "$tmp/run$run" || fail "secured stop20 run $run did not complete"
     candump_done "$cd_pid" "$tmp/dump$run.log" "$(wc -l <"$tmp/sim.log")" ||
         fail "run $run: candump logged $(wc -l <"$tmp/dump$run.log") frames of the $(wc -l <"$tmp/sim.log") on ecbs-sim's bus (load?)"

@@ -54,8 +54,11 @@ filters=$(tr '|' '\n' <<<"$rec_ids" | sed 's/$/:7FF/' | paste -sd, -)
 expect=$(grep -cE " ($rec_ids)##?[0-9A-F]" "$tmp/sim.log")
 
 for run in 1 2; do
+    before=$(can_receivers "$IF")
     candump -L -r 4194304 "$IF,$filters" >"$tmp/dump$run.log" 2>/dev/null &
     cd_pid=$!
+    # bound before the run starts: under UML candump can take longer than a fixed pause to come up
+    wait_receiver "$IF" "$before" 10 || fail "run $run: candump did not bind on $IF within 10 s"
     if [[ $run -eq 2 ]]; then
         "$BIN/ecbs-secoc-attack" -i "$IF" --replay "$tmp/dump1.log" --start 100 --burst $BURST --every 10 \
             --gap 400 >"$tmp/attack.out" 2>&1 &
