@@ -105,6 +105,34 @@ bool e2e_result_is_good(e2e_result_t r)
     return r == E2E_OK || r == E2E_OK_LOST || r == E2E_INITIAL;
 }
 
+/* @a + @b, saturating: a limit past the end of time is never reached. */
+static uint64_t add_sat(uint64_t a, uint64_t b)
+{
+    return UINT64_MAX - a < b ? UINT64_MAX : a + b;
+}
+
+/*
+ * The time up to which e2e_poll() finds nothing to do, from the state now.
+ * Silence past a limit L (silence = now - last accepted - stalls, or 0) is
+ * the same as now > last accepted + stalls + L, so each limit is one time.
+ * Without a reference the status is RX_TIMEOUT and nothing is held: no limit.
+ * Called after every change of the fields the limits read.
+ */
+static void rearm(e2e_rx_t *rx)
+{
+    uint64_t until = UINT64_MAX;
+
+    if (rx->has_ref) {
+        uint64_t base = add_sat(rx->last_accept_us, rx->stall.stalled_us);
+
+        if (rx->cfg.timeout_us != 0)
+            until = add_sat(base, rx->cfg.timeout_us);
+        if (rx->held && rx->status == RX_OK && rx->cfg.hold_us != 0 && add_sat(base, rx->cfg.hold_us) < until)
+            until = add_sat(base, rx->cfg.hold_us);
+    }
+    rx->quiet_until_us = until;
+}
+
 /* Counters saturate: a fault counter that wraps to 0 would read as "healthy". */
 static void bump(uint32_t *c, uint32_t by)
 {
@@ -118,6 +146,7 @@ int e2e_rx_init(e2e_rx_t *rx, const e2e_cfg_t *cfg)
     *rx = (e2e_rx_t){ 0 };
     rx->cfg = *cfg;
     rx->status = RX_TIMEOUT;
+    rearm(rx);
     return 0;
 }
 
@@ -133,8 +162,10 @@ static void to_error(e2e_rx_t *rx)
 void e2e_note_stall(e2e_rx_t *rx, uint64_t from_us, uint64_t to_us)
 {
     ECBS_ASSERT(rx);
-    if (rx->has_ref) /* else nothing to wait for: timed out already, or never received */
+    if (rx->has_ref) { /* else nothing to wait for: timed out already, or never received */
         rx_stall_note(&rx->stall, rx->last_accept_us, from_us, to_us);
+        rearm(rx);
+    }
 }
 
 rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us)
@@ -142,6 +173,8 @@ rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us)
     uint64_t silence_us;
 
     ECBS_ASSERT(rx);
+    if (now_us <= rx->quiet_until_us) /* no limit passed: what the checks below would find */
+        return rx->status;
     silence_us = rx_stall_silence_us(&rx->stall, rx->last_accept_us, now_us);
     /* A tolerated failure holds the last value; no good frame after it in time is a loss. */
     if (rx->held && rx->status == RX_OK && rx->cfg.hold_us != 0 && silence_us > rx->cfg.hold_us) {
@@ -156,6 +189,7 @@ rx_status_t e2e_poll(e2e_rx_t *rx, uint64_t now_us)
         rx->err_hist = 0;
         bump(&rx->cnt.timeouts, 1);
     }
+    rearm(rx);
     return rx->status;
 }
 
@@ -214,13 +248,11 @@ static void good(e2e_rx_t *rx)
     }
 }
 
-e2e_result_t e2e_check(e2e_rx_t *rx, const uint8_t *data, size_t len, uint64_t now_us)
+/* e2e_check() without the poll before it and the limits after it. */
+static e2e_result_t check_frame(e2e_rx_t *rx, const uint8_t *data, size_t len, uint64_t now_us)
 {
     uint8_t counter;
     unsigned delta;
-
-    ECBS_ASSERT(rx);
-    e2e_poll(rx, now_us);
 
     if (!data || len != rx->cfg.dlc) {
         bump(&rx->cnt.wrong_dlc, 1);
@@ -283,6 +315,17 @@ e2e_result_t e2e_check(e2e_rx_t *rx, const uint8_t *data, size_t len, uint64_t n
     }
     bump(&rx->cnt.ok, 1);
     return E2E_OK;
+}
+
+e2e_result_t e2e_check(e2e_rx_t *rx, const uint8_t *data, size_t len, uint64_t now_us)
+{
+    e2e_result_t r;
+
+    ECBS_ASSERT(rx);
+    e2e_poll(rx, now_us);
+    r = check_frame(rx, data, len, now_us);
+    rearm(rx);
+    return r;
 }
 
 rx_status_t e2e_rx_status(const e2e_rx_t *rx)

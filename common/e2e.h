@@ -196,6 +196,8 @@ typedef struct {
     uint32_t err_hist;       /* bit i: the frame checked i frames ago failed (window) */
     bool held;               /* the last checked frame failed and was tolerated */
     rx_stall_t stall;        /* the receiver's own stalls since last_accept_us (e2e_note_stall()) */
+    uint64_t quiet_until_us; /* e2e_poll() up to this time changes nothing: the earliest hold or timeout
+                              * limit, kept by every change of the state (a poll is then one compare) */
 } e2e_rx_t;
 
 /*

@@ -8,3 +8,5 @@ $(eval $(call unit_test,test_e2e,tests/unit/test_e2e.c))
 LIB_SRCS += common/tx_sched.c    # cyclic-TX scheduler over a node's const table
 CHECK_SRCS += common/tx_sched.c tests/unit/test_tx_sched.c
 $(eval $(call unit_test,test_tx_sched,tests/unit/test_tx_sched.c))
+CHECK_SRCS += tests/unit/test_e2e_quiet.c
+$(eval $(call unit_test,test_e2e_quiet,tests/unit/test_e2e_quiet.c))
