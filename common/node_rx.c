@@ -21,6 +21,10 @@ int node_rx_init(node_rx_t *r, const ecbs_rx_id_t *ids, size_t n)
         if (rc != 0)
             return rc;
     }
+    /* Backwards, so that of two entries with one identifier the first is found, as a walk finds it. */
+    for (size_t i = n; i-- > 0;)
+        if (!ids[i].is_extended && !ids[i].if_active && ids[i].frame_id <= CAN_SFF_MASK)
+            r->std_index[ids[i].frame_id] = (uint8_t)(i + 1);
     return 0;
 }
 
@@ -31,6 +35,8 @@ static int index_of(const node_rx_t *r, const struct can_frame *f)
 
     if (f->can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG))
         return -ENOENT;
+    if (!ext)
+        return r->std_index[id] != 0 ? (int)r->std_index[id] - 1 : -ENOENT;
     for (size_t i = 0; i < r->n; i++)
         if (r->ids[i].frame_id == id && r->ids[i].is_extended == ext && !r->ids[i].if_active)
             return (int)i;
@@ -62,7 +68,8 @@ int node_rx_frame(node_rx_t *r, const struct can_frame *f, uint64_t now_us, void
 
 rx_status_t node_rx_poll(node_rx_t *r, size_t index, uint64_t now_us)
 {
-    ECBS_ASSERT(r != NULL && index < r->n && !r->ids[index].if_active);
+    /* rx[index].info is set exactly for the entries that are not if_active (node_rx_init()) */
+    ECBS_ASSERT(r != NULL && index < r->n && r->rx[index].info != NULL);
     return msg_rx_poll(&r->rx[index], now_us);
 }
 

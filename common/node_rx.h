@@ -45,6 +45,9 @@ typedef struct {
     uint32_t foreign;         /* ids this node does not read (the kernel filters normally drop them) */
     uint32_t rejected;        /* refused: length, CRC, counter, unpack */
     uint32_t out_of_range;    /* accepted, with a value outside its DBC range (made NaN / -1) */
+    /* Per standard identifier, 1 + the index of the entry that reads it, 0 for none: a frame finds its
+     * entry in one look-up (extended identifiers walk the list) */
+    uint8_t std_index[CAN_SFF_MASK + 1];
 } node_rx_t;
 
 /*

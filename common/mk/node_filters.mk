@@ -10,3 +10,5 @@ CHECK_SRCS += common/node_heartbeat.c common/node_heartbeat.h
 
 $(eval $(call unit_test,test_node_filters,tests/unit/test_node_filters.c))
 CHECK_SRCS += tests/unit/test_node_filters.c
+CHECK_SRCS += tests/unit/test_node_rx_index.c
+$(eval $(call unit_test,test_node_rx_index,tests/unit/test_node_rx_index.c))
