@@ -130,12 +130,39 @@ static void test_random_against_reference(void **state)
     }
 }
 
+/* Cases: crc8_update() takes up to 8 bytes in one step (slicing): every start register with 1..20 bytes,
+ * at every offset of the buffer, equals the byte-at-a-time table step. */
+static void test_sliced_equals_bytewise(void **state)
+{
+    uint8_t buf[24];
+    uint32_t x = 0x9E3779B9u;
+
+    (void)state;
+    for (size_t i = 0; i < sizeof buf; i++) {
+        x = x * 1103515245u + 12345u;
+        buf[i] = (uint8_t)(x >> 16);
+    }
+    for (unsigned reg = 0; reg < 256; reg++)
+        for (size_t off = 0; off < 4; off++)
+            for (size_t n = 1; n <= 20; n++) {
+                uint8_t want = (uint8_t)reg;
+
+                for (size_t i = 0; i < n; i++)
+                    want = crc8_table[want ^ buf[off + i]];
+                assert_int_equal(crc8_update((uint8_t)reg, buf + off, n), want);
+            }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_check_value),     cmocka_unit_test(test_hand_vectors),
-        cmocka_unit_test(test_autosar_vectors), cmocka_unit_test(test_table_matches_definition),
-        cmocka_unit_test(test_incremental),     cmocka_unit_test(test_random_against_reference),
+        cmocka_unit_test(test_check_value),
+        cmocka_unit_test(test_hand_vectors),
+        cmocka_unit_test(test_autosar_vectors),
+        cmocka_unit_test(test_table_matches_definition),
+        cmocka_unit_test(test_incremental),
+        cmocka_unit_test(test_random_against_reference),
+        cmocka_unit_test(test_sliced_equals_bytewise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
