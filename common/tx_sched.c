@@ -40,7 +40,8 @@ static bool cyclic_due(tx_sched_t *s, size_t i, uint64_t now_us)
     if (period_us == 0 || now_us + s->early_tol_us < sl->next_us)
         return false;
     lateness = now_us > sl->next_us ? now_us - sl->next_us : 0;
-    passed = lateness / period_us; /* grid points after next_us that are also behind us */
+    /* grid points after next_us that are also behind us (mostly none: no division for that) */
+    passed = lateness < period_us ? 0 : lateness / period_us;
     if (passed > 0) {
         bump(&sl->skipped, passed);
         bump(&s->skipped, passed);

@@ -80,20 +80,29 @@ int membus_set_faults(membus_t *b, fault_bus_t *fb)
     return 0;
 }
 
-/* One frame to the ports in @mask (bit = port index) but @sender, through their filters. */
+/* The ports (bit = index) whose filters take @id, from the table for a standard identifier. */
+static uint32_t takers(const membus_t *b, canid_t id)
+{
+    uint32_t ports = 0;
+
+    if (id <= CAN_SFF_MASK)
+        return b->std_ports[id];
+    for (int p = 0; p < b->nports; p++)
+        if (membus_filter_match(b->ports[p].filters, b->ports[p].n_filters, id))
+            ports |= 1u << p;
+    return ports;
+}
+
+/* One frame to the ports in @mask (bit = port index) but @sender, through their filters, in port order. */
 static uint64_t deliver(membus_t *b, const struct can_frame *f, int sender, uint32_t mask)
 {
     uint64_t delivered = 0;
-    uint32_t std = f->can_id <= CAN_SFF_MASK ? b->std_ports[f->can_id] : 0;
+    uint32_t own = sender >= 0 && sender < MEMBUS_MAX_PORTS ? 1u << sender : 0u;
+    uint32_t ports = takers(b, f->can_id) & mask & ~own;
 
-    for (int p = 0; p < b->nports; p++) {
-        membus_port_t *port = &b->ports[p];
+    for (; ports != 0; ports &= ports - 1) {
+        membus_port_t *port = &b->ports[__builtin_ctz(ports)];
 
-        if (p == sender || !(mask & (1u << p)))
-            continue;
-        if (f->can_id <= CAN_SFF_MASK ? !(std & (1u << p))
-                                      : !membus_filter_match(port->filters, port->n_filters, f->can_id))
-            continue;
         port->received++;
         delivered++;
         if (port->deliver_fd != NULL) {
