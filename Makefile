@@ -78,8 +78,20 @@ LIBCRYPTO_SONAME = libcrypto.so.$(firstword $(subst ., ,$(shell $(PKG_CONFIG) --
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
            -Wformat=2 -Wundef -Wpointer-arith -Wcast-qual -Wvla \
            -Wno-missing-field-initializers
-CSTD    := -std=c11 -D_GNU_SOURCE
+# -ffp-contract=off: no fused multiply-add, on any target, so that every build
+# (native, arm64, clang, the simulator's link-time optimised one) computes the
+# same doubles and the traces stay byte-identical (ISO C mode implies it in gcc;
+# said here so no other flag can change it).
+CSTD    := -std=c11 -D_GNU_SOURCE -ffp-contract=off
 OPT     ?= -O2 -g
+# Link-time optimisation of ecbs-sim (gcc only, SIM_LTO= turns it off): its
+# per-frame path crosses many small functions of common/ (receive dispatch,
+# E2E check, CRC, schedulers) that only the link sees together. The objects
+# carry gcc's intermediate code beside their machine code (fat LTO objects),
+# so every other program links from the same objects as before, unchanged.
+CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -q 'Free Software Foundation' && echo 1)
+SIM_LTO ?= $(if $(CC_IS_GCC),-flto=auto)
+OBJ_LTO  = $(if $(SIM_LTO),$(SIM_LTO) -ffat-lto-objects)
 CFLAGS  ?=
 CPPFLAGS_ALL = -I. -Icommon -I$(GEN) -DECBS_VERSION='"$(VERSION)"' $(PKG_CFLAGS)
 CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(CFLAGS)
@@ -174,7 +186,7 @@ include $(sort $(filter-out common/module.mk dbc/module.mk,\
 $(BUILD)/obj/%.o: %.c | $(GEN_HDRS) pkg-check
 	@mkdir -p $(@D)
 	$(call say,CC,$<)
-	$(Q)$(CC) $(CPPFLAGS_ALL) $(CFLAGS_ALL) -MMD -MP -c -o $@ $<
+	$(Q)$(CC) $(CPPFLAGS_ALL) $(CFLAGS_ALL) $(OBJ_LTO) -MMD -MP -c -o $@ $<
 
 $(BUILD)/boot/obj/%.o: %.c
 	@mkdir -p $(@D)

@@ -8,7 +8,8 @@ $(eval $(call unit_test,test_membus,tests/unit/test_membus.c $(SIM_BUS_SRCS)))
 # lists of nodes/*/module.mk) and the plant's run driver.
 SIM_SRCS := tools/sim/sim.c $(SIM_BUS_SRCS) $(SIM_SECOC_SRCS) $(EBC_NODE_SRCS) $(GENERATOR_NODE_SRCS) $(BMS_NODE_SRCS) \
             $(PLANT_LOGIC_SRCS) $(PLANT_SETUP_SRCS)
-$(eval $(call program,ecbs-sim,$(SIM_SRCS)))
+# Linked with link-time optimisation where the compiler has it (SIM_LTO, the Makefile).
+$(eval $(call program,ecbs-sim,$(SIM_SRCS),$(SIM_LTO)))
 $(eval $(call asan_program,ecbs-sim,$(SIM_SRCS)))
 CHECK_SRCS += tools/sim/sim.c $(SIM_SECOC_SRCS)
 
