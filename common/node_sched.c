@@ -75,7 +75,8 @@ static int build(node_sched_t *t, size_t index, void *ctx, struct can_frame *f)
     } else {
         ecbs_any_phys_t phys;
 
-        memset(&phys, 0, sizeof(phys));
+        ECBS_ASSERT(t->tx[index].info->phys_size <= sizeof(phys));
+        memset(&phys, 0, t->tx[index].info->phys_size); /* what from_phys reads of it, not the whole union */
         rc = t->fill(ctx, index, &phys);
         if (rc == 0)
             rc = msg_tx_phys(&t->tx[index], &phys, f->data, &len);
