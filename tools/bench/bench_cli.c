@@ -3,6 +3,7 @@
  */
 #include "bench_cli.h"
 
+#include <getopt.h>
 #include <stdlib.h>
 
 #ifndef ECBS_VERSION
@@ -10,6 +11,21 @@
 #endif
 
 volatile sig_atomic_t bench_stop_requested;
+
+int bench_cli_option(const char *prog, int c, char *const argv[])
+{
+    if (c == 'h')
+        return BENCH_ARGS_HELP;
+    if (c == 'V')
+        return BENCH_ARGS_VERSION;
+    if (opterr == 0) { /* the tool has getopt keep quiet: the message is ours */
+        if (c == ':')
+            fprintf(stderr, "%s: option '%s' needs a value\n", prog, argv[optind - 1]);
+        else
+            fprintf(stderr, "%s: unknown option '%s' (try --help)\n", prog, argv[optind - 1]);
+    }
+    return BENCH_ARGS_BAD;
+}
 
 int bench_cli_answer(const char *prog, int parsed, void (*usage)(FILE *out))
 {

@@ -1,7 +1,7 @@
 /*
- * bench_cli.h - what the bench tools' main()s share: the answer to --help,
- * --version and a usage error, the checks of a number option's value, and a
- * stop flag for SIGINT / SIGTERM.
+ * bench_cli.h - what the bench tools' main()s share (ecbs-bustest's too): the
+ * end of the getopt switch, the answer to --help, --version and a usage error,
+ * the checks of a number option's value, and a stop flag for SIGINT / SIGTERM.
  */
 #ifndef ECBS_BENCH_CLI_H
 #define ECBS_BENCH_CLI_H
@@ -13,6 +13,17 @@
 
 /* What a tool's option parser returns. */
 enum { BENCH_ARGS_RUN = 0, BENCH_ARGS_HELP = 1, BENCH_ARGS_VERSION = 2, BENCH_ARGS_BAD = -1 };
+
+/*
+ * bench_cli_option() - the default case of a tool's getopt_long() switch: @c is
+ * none of the tool's own options. 'h' is --help, 'V' --version; anything else is
+ * a usage error. getopt has said what was wrong, unless opterr is 0 (an
+ * optstring starting with ':'): then this says it on stderr, "PROG: option 'OPT'
+ * needs a value" (@c ':') or "PROG: unknown option 'OPT' (try --help)", OPT
+ * being the argument getopt stopped at in @argv.
+ * Return: BENCH_ARGS_HELP, BENCH_ARGS_VERSION or BENCH_ARGS_BAD.
+ */
+int bench_cli_option(const char *prog, int c, char *const argv[]);
 
 /*
  * bench_cli_answer() - print the help or the version, or point to --help after

@@ -28,13 +28,11 @@
 #include "can_socket.h"
 #include "evloop.h"
 #include "log.h"
+#include "tools/bench/bench_cli.h"
 
-#ifndef ECBS_VERSION
-#define ECBS_VERSION "unknown"
-#endif
-
+#define PROG       "ecbs-bustest"
 #define EXIT_CHECK 1
-#define EXIT_USAGE 2
+#define EXIT_USAGE BENCH_EXIT_USAGE
 #define EXIT_BUS   3
 
 #define FRAME_DLC       5
@@ -360,6 +358,7 @@ bad:
     return -1;
 }
 
+/* The options into @o. Return: a BENCH_ARGS_ value; BENCH_ARGS_BAD once the error is said on stderr. */
 static int parse_args(int argc, char **argv, struct opts *o, int *verbose, int *quiet)
 {
     enum { OPT_ID = 256, OPT_GAP, OPT_TIMEOUT };
@@ -392,20 +391,20 @@ static int parse_args(int argc, char **argv, struct opts *o, int *verbose, int *
             break;
         case 'n':
             if (parse_u32("-n", optarg, UINT32_MAX, &o->count) < 0)
-                return EXIT_USAGE;
+                return BENCH_ARGS_BAD;
             break;
         case OPT_ID:
             if (parse_u32("--id", optarg, CAN_SFF_MASK - 1, &o->id) < 0)
-                return EXIT_USAGE;
+                return BENCH_ARGS_BAD;
             break;
         case OPT_GAP:
             if (parse_u32("--gap-us", optarg, 10000000u, &o->gap_us) < 0)
-                return EXIT_USAGE;
+                return BENCH_ARGS_BAD;
             gap_given = 1;
             break;
         case OPT_TIMEOUT:
             if (parse_u32("--timeout-ms", optarg, 3600000u, &v) < 0)
-                return EXIT_USAGE;
+                return BENCH_ARGS_BAD;
             o->timeout_ms = (int)v;
             break;
         case 'v':
@@ -414,23 +413,13 @@ static int parse_args(int argc, char **argv, struct opts *o, int *verbose, int *
         case 'q':
             (*quiet)++;
             break;
-        case 'h':
-            usage(stdout);
-            return -1;
-        case 'V':
-            printf("ecbs-bustest %s\n", ECBS_VERSION);
-            return -1;
-        case ':':
-            fprintf(stderr, "ecbs-bustest: option '%s' needs a value\n", argv[optind - 1]);
-            return EXIT_USAGE;
-        default:
-            fprintf(stderr, "ecbs-bustest: unknown option '%s' (try --help)\n", argv[optind - 1]);
-            return EXIT_USAGE;
+        default: /* -h, -V, a value missing (':') or an unknown option */
+            return bench_cli_option(PROG, c, argv);
         }
     }
     if (optind != argc - 1) {
         fprintf(stderr, "ecbs-bustest: expected exactly one mode (send, recv, echo, ping) (try --help)\n");
-        return EXIT_USAGE;
+        return BENCH_ARGS_BAD;
     }
     if (strcmp(argv[optind], "send") == 0)
         o->mode = MODE_SEND;
@@ -442,15 +431,15 @@ static int parse_args(int argc, char **argv, struct opts *o, int *verbose, int *
         o->mode = MODE_PING;
     else {
         fprintf(stderr, "ecbs-bustest: unknown mode '%s' (send, recv, echo, ping)\n", argv[optind]);
-        return EXIT_USAGE;
+        return BENCH_ARGS_BAD;
     }
     if (o->mode == MODE_PING && !gap_given)
         o->gap_us = 0;
     if ((o->mode == MODE_SEND || o->mode == MODE_RECV || o->mode == MODE_PING) && o->count == 0) {
         fprintf(stderr, "ecbs-bustest: -n must be at least 1 for %s\n", argv[optind]);
-        return EXIT_USAGE;
+        return BENCH_ARGS_BAD;
     }
-    return 0;
+    return BENCH_ARGS_RUN;
 }
 
 static int cmp_u32(const void *a, const void *b)
@@ -557,8 +546,10 @@ int main(int argc, char **argv)
     int verbose = 0, quiet = 0, e;
 
     e = parse_args(argc, argv, &r.o, &verbose, &quiet);
-    if (e != 0)
-        return e < 0 ? 0 : e;
+    if (e == BENCH_ARGS_BAD)
+        return EXIT_USAGE; /* the message said what was wrong, and where to look */
+    if ((e = bench_cli_answer(PROG, e, usage)) >= 0)
+        return e;
     log_setup("ecbs-bustest", log_level_from_flags(verbose, quiet));
 
     e = can_sock_open(&r.sock, r.o.ifname);

@@ -173,12 +173,8 @@ static int parse_args(opts_t *o, int argc, char **argv)
                                  "must be a number of seconds > 0", &o->duration_s) < 0)
                 return -1;
             break;
-        case 'h':
-            return 1;
-        case 'V':
-            return 2;
-        default:
-            return -1;
+        default: /* -h, -V or a usage error */
+            return bench_cli_option(PROG, c, argv);
         }
     }
     if (optind < argc) {

@@ -151,12 +151,8 @@ static int parse(opts_t *o, int argc, char **argv)
                 return -1;
             }
             break;
-        case 'h':
-            return 1;
-        case 'V':
-            return 2;
-        default:
-            return -1;
+        default: /* -h, -V or a usage error */
+            return bench_cli_option("ecbs-plot", c, argv);
         }
     }
     if (!o->ifname) {

@@ -142,12 +142,8 @@ static int parse(cli_t *c, int argc, char **argv)
         case 'q':
             c->quiet = 1;
             break;
-        case 'h':
-            return 1;
-        case 'V':
-            return 2;
-        default:
-            return -1;
+        default: /* -h, -V or a usage error */
+            return bench_cli_option(PROG, o, argv);
         }
     }
     return 0;
