@@ -10,15 +10,10 @@
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 . "$root/tools/monitor/tmux-lib.sh"
-bin=${1:-build/bin}
-out=${BUILD:-build}/monitor-check
-mkdir -p "$out" || exit 2
+# shellcheck source=tools/bench/check-lib.sh
+. "$root/tools/bench/check-lib.sh"
+check_setup monitor-check "${1:-}"
 command -v tmux >/dev/null || { echo "monitor-check: FAIL: tmux not installed (vcan_scripts/setup.sh)"; exit 1; }
-fail=0
-die() {
-    echo "monitor-check: FAIL: $*"
-    fail=1
-}
 S=ecbs-monitor-check-$$
 trap 'tmux kill-session -t "$S" 2>/dev/null' EXIT
 
@@ -73,5 +68,4 @@ else
     die "the monitor did not pause at 4.0 s"
 fi
 mon_stop "$S"
-[[ $fail -eq 0 ]] && echo "monitor-check: ok"
-exit $fail
+check_end

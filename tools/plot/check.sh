@@ -4,14 +4,9 @@
 # gnuplot; its script carries the Message.Signal [unit] labels and the mode
 # change; bad names and bad logs are refused with a message naming them.
 set -uo pipefail
-bin=${1:-build/bin}
-out=${BUILD:-build}/plot-check
-mkdir -p "$out" || exit 2
-fail=0
-die() {
-    echo "plot-check: FAIL: $*"
-    fail=1
-}
+# shellcheck source=tools/bench/check-lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/../bench/check-lib.sh"
+check_setup plot-check "${1:-}"
 log=$out/stop40.log
 "$bin/ecbs-sim" -q -c tools/scenarios/stop40.ini --candump "$log" >/dev/null 2>&1 || die "ecbs-sim failed"
 # shellcheck disable=SC2054 # a comma joins the signals of one panel
@@ -39,5 +34,4 @@ msg=$("$bin/ecbs-plot" "$log" EBC_BrakeCmd.Nope 2>&1)
 printf '(1.0) vcan0 080#00\n(x\n' >"$out/bad.log"
 msg=$("$bin/ecbs-plot" "$out/bad.log" EBC_BrakeCmd.Mode 2>&1)
 [[ $? -eq 2 && $msg == *"bad.log:2:"* ]] || die "a malformed log: '$msg'"
-[[ $fail -eq 0 ]] && echo "plot-check: ok"
-exit $fail
+check_end

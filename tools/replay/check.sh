@@ -12,14 +12,9 @@
 #      the replay), and the same in --json;
 #   3. the same log through the EBC given the changed parameter too: none.
 set -uo pipefail
-bin=${1:-build/bin}
-out=${BUILD:-build}/replay-check
-mkdir -p "$out" || exit 2
-fail=0
-die() {
-    echo "replay-check: FAIL: $*"
-    fail=1
-}
+# shellcheck source=tools/bench/check-lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/../bench/check-lib.sh"
+check_setup replay-check "${1:-}"
 
 # The demo's scenarios (tools/demo/demo.sh), each log removed once replayed (the cycles' are ~100 MB).
 for s in ${ECBS_REPLAY_SCENARIOS:-stop20 stop40 stop60 baseline-stop20 baseline-stop40 baseline-stop60 urban highway urban-physical highway-physical}; do
@@ -67,5 +62,4 @@ msg=$("$bin/ecbs-replay" plant "$out/$s.log" 2>&1)
 msg=$("$bin/ecbs-replay" --set nope=1 ebc "$out/$s.log" 2>&1)
 [[ $? -eq 2 && $msg == *nope* ]] || die "an unknown parameter: '$msg'"
 
-[[ $fail -eq 0 ]] && echo "replay-check: ok"
-exit $fail
+check_end
