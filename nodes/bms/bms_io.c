@@ -131,6 +131,22 @@ static int switch_raw(bms_switch_t s)
                : (int)ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_OPEN;
 }
 
+/*
+ * Pack X's signals of BMS_PackStatus (X = a or b) from one pack's outputs: the DBC gives each pack
+ * signals and enum types of its own (pack_a_*, pack_b_*), so the copy is written once for both names.
+ * A role beyond ISOLATED is clamped to it by the codec.
+ */
+#define PACK_STATUS_SET(m, X, o, faults, sw)                                        \
+    do {                                                                            \
+        (m)->pack_##X##_voltage_V = (o)->voltage_V;                                 \
+        (m)->pack_##X##_current_A = (o)->current_A;                                 \
+        (m)->pack_##X##_soc_pct = (o)->soc_pct;                                     \
+        (m)->pack_##X##_temperature_C = (o)->temperature_C;                         \
+        (m)->pack_##X##_faults = (faults);                                          \
+        (m)->pack_##X##_switch = (ecbs_bms_pack_status_pack_##X##_switch_t)(sw);    \
+        (m)->pack_##X##_role = (ecbs_bms_pack_status_pack_##X##_role_t)((o)->role); \
+    } while (0)
+
 /* BMS_PackStatus of the pack whose turn it is (they alternate). */
 static void fill_status(bms_io_t *io, ecbs_bms_pack_status_phys_t *m)
 {
@@ -141,23 +157,10 @@ static void fill_status(bms_io_t *io, ecbs_bms_pack_status_phys_t *m)
     const int sw = switch_raw(o->switch_cmd);
 
     *m = (ecbs_bms_pack_status_phys_t){ .pack = p };
-    if (p == 0) {
-        m->pack_a_voltage_V = o->voltage_V;
-        m->pack_a_current_A = o->current_A;
-        m->pack_a_soc_pct = o->soc_pct;
-        m->pack_a_temperature_C = o->temperature_C;
-        m->pack_a_faults = faults;
-        m->pack_a_switch = (ecbs_bms_pack_status_pack_a_switch_t)sw;
-        m->pack_a_role = o->role; /* a role beyond ISOLATED is clamped to it */
-    } else {
-        m->pack_b_voltage_V = o->voltage_V;
-        m->pack_b_current_A = o->current_A;
-        m->pack_b_soc_pct = o->soc_pct;
-        m->pack_b_temperature_C = o->temperature_C;
-        m->pack_b_faults = faults;
-        m->pack_b_switch = (ecbs_bms_pack_status_pack_b_switch_t)sw;
-        m->pack_b_role = (ecbs_bms_pack_status_pack_b_role_t)o->role;
-    }
+    if (p == 0)
+        PACK_STATUS_SET(m, a, o, faults, sw);
+    else
+        PACK_STATUS_SET(m, b, o, faults, sw);
     io->status_next = 1 - p;
 }
 
