@@ -190,3 +190,47 @@ next() {
     local -n c=$1
     c=$(((c + 1) % 15))
 }
+
+# ---- the security profile's tests (test_secoc, test_secoc_attack) -------------
+# After IF and BIN are set. cd_pid is the candump these helpers start (empty when none
+# runs): the test's cleanup_hook stops it.
+
+# secoc_setup KEY_ID: tmp_setup; a key of id KEY_ID for every node in $tmp/keys (ecbs-keygen),
+# the freshness folders $tmp/fv (the runs on the bus) and $tmp/fv-sim (ecbs-sim's); SECOC_KEYS:
+# the --set options that turn the profile on with those keys (each run names its freshness folder)
+secoc_setup() {
+    cd_pid=
+    tmp_setup
+    mkdir -p "$tmp/keys" "$tmp/fv" "$tmp/fv-sim" || die "cannot make the key and freshness folders in $tmp"
+    "$BIN/ecbs-keygen" --id "$1" "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || die "ecbs-keygen"
+    SECOC_KEYS=(--set bus.security=secoc --set "bus.key_id=$1" --set "bus.key_dir=$tmp/keys")
+}
+
+# secoc_sim SCENARIO ARG...: the secured ecbs-sim on tools/scenarios/SCENARIO.ini with ARGs, its
+# freshness in $tmp/fv-sim: the trace into $tmp/sim.csv, every frame of its bus into $tmp/sim.log
+secoc_sim() {
+    local s=$1
+    shift
+    "$BIN/ecbs-sim" -q -c "tools/scenarios/$s.ini" "$@" "${SECOC_KEYS[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
+        -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" ||
+        die "secured ecbs-sim $s: $(cat "$tmp/sim.err")"
+}
+
+# secoc_candump RUN IF[,FILTER...]: candump -L of the bus into $tmp/dumpRUN.log in the background
+# (cd_pid), bound before the run starts: under UML candump can take longer than a fixed pause to
+# come up, and a run started before it loses its first frames
+secoc_candump() {
+    local before
+    before=$(can_receivers "$IF")
+    candump -L -r 4194304 "$2" >"$tmp/dump$1.log" 2>/dev/null &
+    cd_pid=$!
+    wait_receiver "$IF" "$before" 10 || die "run $1: candump did not bind on $IF within 10 s"
+}
+
+# secoc_candump_done RUN LINES: candump_done on the candump of run RUN (cd_pid, then empty)
+secoc_candump_done() {
+    local rc=0
+    candump_done "$cd_pid" "$tmp/dump$1.log" "$2" || rc=1
+    cd_pid=
+    return $rc
+}

@@ -21,37 +21,22 @@ cd "$root" || exit 2
 . tests/integration/lib.sh
 IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
 BIN=${ECBS_BIN:-build/bin}
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/test_secoc.XXXXXX") || exit 2
-cd_pid=
-trap '[[ -n $cd_pid ]] && kill "$cd_pid" 2>/dev/null; rm -rf "$tmp"' EXIT
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
-}
-mkdir -p "$tmp/keys" "$tmp/fv"
-"$BIN/ecbs-keygen" --id 3 "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || fail "ecbs-keygen"
-sec=(--set bus.security=secoc --set bus.key_id=3 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
+secoc_setup 3
+cleanup_hook() { [[ -z $cd_pid ]] || kill "$cd_pid" 2>/dev/null; }
+sec=("${SECOC_KEYS[@]}" --set "bus.freshness_dir=$tmp/fv")
 
 "$BIN/ecbs-sim" -q -c tools/scenarios/stop20.ini -t "$tmp/plain.csv" >/dev/null 2>&1 || fail "ecbs-sim stop20"
-mkdir -p "$tmp/fv-sim"
-"$BIN/ecbs-sim" -q -c tools/scenarios/stop20.ini "${sec[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
-    -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" ||
-    fail "secured ecbs-sim stop20: $(cat "$tmp/sim.err")"
+secoc_sim stop20
 cmp -s "$tmp/sim.csv" "$tmp/plain.csv" || fail "secured ecbs-sim's trace differs from the unsecured one"
 echo "ok: secured ecbs-sim stop20: trace equal to the unsecured ecbs-sim's, $(grep -c '##' "$tmp/sim.log") CAN FD frames on its bus"
 
 
 # (1) and (2): two secured lockstep runs, the first one recorded
 for run in 1 2; do
-    before=$(can_receivers "$IF")
-    candump -L -r 4194304 "$IF" >"$tmp/dump$run.log" 2>/dev/null &
-    cd_pid=$!
-    # bound before the run starts: under UML candump can take longer than a fixed pause to come up
-    wait_receiver "$IF" "$before" 10 || fail "run $run: candump did not bind on $IF within 10 s"
+    secoc_candump "$run" "$IF"
     tools/demo/run-scenario.sh "${sec[@]}" stop20 "$tmp/run$run" || fail "secured stop20 run $run did not complete"
-    candump_done "$cd_pid" "$tmp/dump$run.log" "$(wc -l <"$tmp/sim.log")" ||
+    secoc_candump_done "$run" "$(wc -l <"$tmp/sim.log")" ||
         fail "run $run: candump logged $(wc -l <"$tmp/dump$run.log") frames of the $(wc -l <"$tmp/sim.log") on ecbs-sim's bus (load?)"
-    cd_pid=
     cmp -s "$tmp/run$run/stop20.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
     echo "ok: run $run: secured lockstep stop20 ($(($(wc -l <"$tmp/sim.csv") - 1)) ticks) byte-identical to the secured ecbs-sim's"

@@ -28,18 +28,13 @@ BIN=${ECBS_BIN:-build/bin}
 S=stop60
 long=(--set scenario.hold_s=8)
 BURSTS=3 BURST=8
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/test_secoc_attack.XXXXXX") || exit 2
-cd_pid= att=
-trap '[[ -n $cd_pid ]] && kill "$cd_pid" 2>/dev/null; [[ -n $att ]] && kill "$att" 2>/dev/null; if [[ -n ${ECBS_KEEP_TMP:-} ]]; then echo "kept $tmp"; else rm -rf "$tmp"; fi' EXIT
-fail() {
-    echo "FAIL: $*" >&2
-    exit 1
+att=
+secoc_setup 5
+cleanup_hook() {
+    [[ -z $cd_pid ]] || kill "$cd_pid" 2>/dev/null
+    [[ -z $att ]] || kill "$att" 2>/dev/null
 }
-mkdir -p "$tmp/keys" "$tmp/fv" "$tmp/fv-sim"
-"$BIN/ecbs-keygen" --id 5 "$tmp/keys/"{EBC,GEN,BMS,PLANT}.key 2>/dev/null || fail "ecbs-keygen"
-keys=(--set bus.security=secoc --set bus.key_id=5 --set "bus.key_dir=$tmp/keys")
-"$BIN/ecbs-sim" -q -c "tools/scenarios/$S.ini" "${long[@]}" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv-sim" \
-    -t "$tmp/sim.csv" --candump "$tmp/sim.log" >/dev/null 2>"$tmp/sim.err" || fail "secured ecbs-sim $S: $(cat "$tmp/sim.err")"
+secoc_sim "$S" "${long[@]}"
 
 
 # What the checks read, and only that, is recorded (a full log of the bus loses frames under load): the
@@ -54,18 +49,14 @@ filters=$(tr '|' '\n' <<<"$rec_ids" | sed 's/$/:7FF/' | paste -sd, -)
 expect=$(grep -cE " ($rec_ids)##?[0-9A-F]" "$tmp/sim.log")
 
 for run in 1 2; do
-    before=$(can_receivers "$IF")
-    candump -L -r 4194304 "$IF,$filters" >"$tmp/dump$run.log" 2>/dev/null &
-    cd_pid=$!
-    # bound before the run starts: under UML candump can take longer than a fixed pause to come up
-    wait_receiver "$IF" "$before" 10 || fail "run $run: candump did not bind on $IF within 10 s"
+    secoc_candump "$run" "$IF,$filters"
     if [[ $run -eq 2 ]]; then
         "$BIN/ecbs-secoc-attack" -i "$IF" --replay "$tmp/dump1.log" --start 100 --burst $BURST --every 10 \
             --gap 400 >"$tmp/attack.out" 2>&1 &
         att=$!
     fi
     sleep 0.5
-    tools/demo/run-scenario.sh "${long[@]}" "${keys[@]}" --set "bus.freshness_dir=$tmp/fv" "$S" "$tmp/run$run" ||
+    tools/demo/run-scenario.sh "${long[@]}" "${SECOC_KEYS[@]}" --set "bus.freshness_dir=$tmp/fv" "$S" "$tmp/run$run" ||
         fail "run $run: secured $S did not complete: $(tail -5 "$tmp/run$run/$S.lockstep-vcan.log")"
     if [[ $run -eq 2 ]]; then
         wait "$att" || fail "the attacker exited $?: $(cat "$tmp/attack.out")"
@@ -73,8 +64,7 @@ for run in 1 2; do
     fi
     # every frame of the secured ecbs-sim's bus, and the attacker's
     n=$((expect + (run - 1) * BURSTS * BURST))
-    candump_done "$cd_pid" "$tmp/dump$run.log" $n || fail "candump logged $(wc -l <"$tmp/dump$run.log") frames of the $n the run sent at least (load?)"
-    cd_pid=
+    secoc_candump_done "$run" $n || fail "candump logged $(wc -l <"$tmp/dump$run.log") frames of the $n the run sent at least (load?)"
     cmp -s "$tmp/run$run/$S.lockstep-vcan.csv" "$tmp/sim.csv" ||
         fail "run $run: the secured lockstep trace differs from the secured ecbs-sim's"
 done
