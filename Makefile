@@ -92,6 +92,9 @@ OPT     ?= -O2 -g
 CC_IS_GCC := $(shell $(CC) --version 2>/dev/null | grep -q 'Free Software Foundation' && echo 1)
 SIM_LTO ?= $(if $(CC_IS_GCC),-flto=auto)
 OBJ_LTO  = $(if $(SIM_LTO),$(SIM_LTO) -ffat-lto-objects)
+# gcc optimises at link time on its own when an object carries that code: the
+# other links say -fno-lto (a -fno-lto anywhere wins, so not ecbs-sim's).
+LINK_LTO = $(if $(SIM_LTO),-fno-lto)
 CFLAGS  ?=
 CPPFLAGS_ALL = -I. -Icommon -I$(GEN) -DECBS_VERSION='"$(VERSION)"' $(PKG_CFLAGS)
 CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(CFLAGS)
@@ -123,7 +126,7 @@ PROGRAMS += $(BIN)/$(1)
 $(BIN)/$(1): $(call obj,$(2)) $(BUILD)/libecbs.a
 	@mkdir -p $$(@D)
 	$$(call say,LD,$$@)
-	$$(Q)$$(CC) $$(CFLAGS_ALL) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL) $(3)
+	$$(Q)$$(CC) $$(CFLAGS_ALL) $$(if $$(findstring -flto,$(3)),,$$(LINK_LTO)) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL) $(3)
 endef
 
 # $(call asan_program,NAME,SOURCES[,EXTRA_LDLIBS])
@@ -146,7 +149,7 @@ UNIT_TESTS += $(BUILD)/tests/$(1) $(BUILD)/asan/tests/$(1)
 $(BUILD)/tests/$(1): $(call obj,$(2)) $(BUILD)/libecbs.a
 	@mkdir -p $$(@D)
 	$$(call say,LD,$$@)
-	$$(Q)$$(CC) $$(CFLAGS_ALL) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL) $(3)
+	$$(Q)$$(CC) $$(CFLAGS_ALL) $$(LINK_LTO) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL) $(3)
 $(BUILD)/asan/tests/$(1): $(call asanobj,$(2)) $(BUILD)/asan/libecbs.a
 	@mkdir -p $$(@D)
 	$$(call say,LD,$$@)
@@ -171,7 +174,7 @@ BENCHES += $(BUILD)/bench/$(1)
 $(BUILD)/bench/$(1): $(call obj,$(2)) $(BUILD)/libecbs.a
 	@mkdir -p $$(@D)
 	$$(call say,LD,$$@)
-	$$(Q)$$(CC) $$(CFLAGS_ALL) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL)
+	$$(Q)$$(CC) $$(CFLAGS_ALL) $$(LINK_LTO) -o $$@ $(call obj,$(2)) $(BUILD)/libecbs.a $$(LDLIBS_ALL)
 endef
 
 # ---------------------------------------------------------------------------

@@ -19,21 +19,40 @@ static const uint64_t pow10_u64[FMT_FIXED_MAX_DECIMALS + 1] = {
     1u, 10u, 100u, 1000u, 10000u, 100000u, 1000000u, 10000000u, 100000000u, 1000000000u,
 };
 
-/* The decimal digits of @v at @p, at least @width of them (zeros in front). */
+/* "00" to "99": two digits per division by 100 instead of one per division by 10. */
+static const char pairs[200] = {
+#define PAIR(t, u) '0' + (t), '0' + (u)
+#define TENS(t)                                                                                     \
+    PAIR(t, 0), PAIR(t, 1), PAIR(t, 2), PAIR(t, 3), PAIR(t, 4), PAIR(t, 5), PAIR(t, 6), PAIR(t, 7), \
+        PAIR(t, 8), PAIR(t, 9)
+    TENS(0), TENS(1), TENS(2), TENS(3), TENS(4), TENS(5), TENS(6), TENS(7), TENS(8), TENS(9),
+#undef TENS
+#undef PAIR
+};
+
+/* The decimal digits of @v at @p, at least @width (<= 20) of them (zeros in front). */
 static char *put_u64(char *p, uint64_t v, unsigned width)
 {
     char tmp[20];
-    unsigned n = 0;
+    char *const end = tmp + sizeof(tmp);
+    char *t = end; /* the digits are made from the last one back */
 
-    do {
-        tmp[n++] = (char)('0' + v % 10u);
-        v /= 10u;
-    } while (v != 0);
-    while (n < width)
-        tmp[n++] = '0';
-    while (n > 0)
-        *p++ = tmp[--n];
-    return p;
+    while (v >= 100u) {
+        unsigned r = (unsigned)(v % 100u);
+
+        v /= 100u;
+        t -= 2;
+        memcpy(t, &pairs[2u * r], 2);
+    }
+    if (v >= 10u) {
+        t -= 2;
+        memcpy(t, &pairs[2u * (unsigned)v], 2);
+    } else
+        *--t = (char)('0' + v);
+    while ((unsigned)(end - t) < width)
+        *--t = '0';
+    memcpy(p, t, (size_t)(end - t));
+    return p + (end - t);
 }
 
 char *fmt_fixed(char *p, double x, unsigned decimals)
