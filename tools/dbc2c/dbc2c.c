@@ -11,8 +11,9 @@
  * "file:line:col: warning: message"; with --strict it is a parse error.
  *
  * The generated code computes every shift and mask here, at generation time,
- * so the emitted C is a flat list of byte operations (cantools-style) that a
- * reader can check against the DBC by hand.
+ * so the emitted C is a flat list of constant shifts and masks that a reader
+ * can check against the DBC by hand: on the payload as one little-endian
+ * word where every signal is Intel, byte by byte otherwise.
  */
 #include "dbc.h"
 
@@ -756,17 +757,45 @@ static void emit_pack_signal_word(out_t *o, const sig_info_t *si, const char *in
          (unsigned)s->start_bit);
 }
 
-static void emit_unpack_signal_word(out_t *o, const sig_info_t *si, const char *indent)
+/*
+ * Unpack reads an unsigned signal that starts on a byte boundary past byte 0 straight from the frame: one
+ * load of its 1, 2 or 4 bytes (within the DLC), masked, instead of a copy of the word, a shift and a mask.
+ * Returns that load's width in bytes, or 0 when the signal is taken from the word.
+ */
+static unsigned narrow_load_bytes(const dbc_signal_t *s, unsigned dlc)
+{
+    unsigned k = (unsigned)s->start_bit / 8u, n = s->length <= 8 ? 1u : s->length <= 16 ? 2u : 4u;
+
+    if (s->is_signed || s->start_bit % 8u != 0 || k == 0 || s->length > 32 || k + n > dlc)
+        return 0;
+    return n;
+}
+
+/* Whether unpack takes any signal of @m from the word (else it loads none). */
+static bool unpack_uses_word(const dbc_message_t *m)
+{
+    for (size_t i = 0; i < m->signal_count; i++)
+        if (narrow_load_bytes(&m->signals[i], m->dlc) == 0)
+            return true;
+    return false;
+}
+
+static void emit_unpack_signal_word(out_t *o, const sig_info_t *si, unsigned dlc, const char *indent)
 {
     const dbc_signal_t *s = si->sig;
+    unsigned n = narrow_load_bytes(s, dlc);
 
-    emit(o, "%su = (w >> %u) & 0x%llxull;\n", indent, (unsigned)s->start_bit, mask_of(s));
-    if (s->is_signed)
-        /* Two's complement: for u >= 2^(n-1) the value is u - 2^n = -(mask - u) - 1. */
-        emit(o, "%sdst_p->%s = (u >> %u) ? (%s)(-(int64_t)(0x%llxull - u) - 1) : (%s)u;\n", indent, si->field,
-             (unsigned)s->length - 1u, si->type, mask_of(s), si->type);
+    if (n > 0)
+        emit(o, "%sdst_p->%s = (%s)(load_le(src_p + %u, %uu) & 0x%llxull);\n", indent, si->field, si->type,
+             (unsigned)s->start_bit / 8u, n, mask_of(s));
+    else if (s->is_signed && s->length < 64)
+        /* The signal's top bit to bit 63, then an arithmetic shift down: sign-extended in two operations
+         * (the generated file's static assertions pin the two implementation-defined steps). */
+        emit(o, "%sdst_p->%s = (%s)((int64_t)(w << %u) >> %u);\n", indent, si->field, si->type,
+             64u - (unsigned)s->start_bit - s->length, 64u - s->length);
     else
-        emit(o, "%sdst_p->%s = (%s)u;\n", indent, si->field, si->type);
+        emit(o, "%sdst_p->%s = (%s)((w >> %u) & 0x%llxull);\n", indent, si->field, si->type,
+             (unsigned)s->start_bit, mask_of(s));
 }
 
 /* w = bytes 0..dlc-1 of src_p, little-endian. */
@@ -795,7 +824,7 @@ static void emit_group(out_t *o, const msg_info_t *mi, bool pack, bool muxed, ui
             if (pack)
                 emit_pack_signal_word(o, &mi->sigs[i], indent);
             else
-                emit_unpack_signal_word(o, &mi->sigs[i], indent);
+                emit_unpack_signal_word(o, &mi->sigs[i], mi->msg->dlc, indent);
         } else if (pack)
             emit_pack_signal(o, &mi->sigs[i], indent);
         else
@@ -823,12 +852,126 @@ static size_t mux_values(const dbc_message_t *m, uint32_t *vals)
     return n;
 }
 
+/* The argument check of the byte form: every pointer and the size before anything is read or written. */
 static void emit_size_check(out_t *o, unsigned dlc)
 {
     if (dlc > 0)
         emit(o, "    if (dst_p == NULL || src_p == NULL || size < %uu)\n        return -EINVAL;\n", dlc);
     else
         emit(o, "    (void)size;\n    if (dst_p == NULL || src_p == NULL)\n        return -EINVAL;\n");
+}
+
+/*
+ * The word form's checks, in two steps: first (@first) the source and the size, before anything is read;
+ * then the destination, before the first write. The same checks and -EINVAL as the byte form's, nothing
+ * written before they pass. Apart, each pointer test is one compare and branch: side by side, gcc turns
+ * the two into flag arithmetic that costs more than the branch it saves (docs/BENCH.md, "The codec
+ * against shift-and-mask").
+ */
+static void emit_word_check(out_t *o, bool first, unsigned dlc)
+{
+    if (first)
+        emit(o, "    if (CODEC_UNLIKELY(src_p == NULL || size < %uu))\n        return -EINVAL;\n", dlc);
+    else
+        emit(o, "    if (CODEC_UNLIKELY(dst_p == NULL))\n        return -EINVAL;\n");
+}
+
+/* Unpack's zeroing of the multiplexed fields outside group @value (all of them when @all): what a memset
+ * of the whole struct gave, without storing twice the fields unpack writes anyway. */
+static void emit_zero_groups(out_t *o, const msg_info_t *mi, bool all, uint32_t value, const char *indent)
+{
+    for (size_t i = 0; i < mi->msg->signal_count; i++) {
+        const dbc_signal_t *s = mi->sigs[i].sig;
+
+        if (s->mux == DBC_MUX_MULTIPLEXED && (all || s->mux_value != value))
+            emit(o, "%sdst_p->%s = 0;\n", indent, mi->sigs[i].field);
+    }
+}
+
+/* The body of pack, named @local_pack_body; the typed and the table's function both inline it. */
+static void emit_pack_body(out_t *o, const msg_info_t *mi, const char *local, const uint32_t *vals, size_t nv,
+                           const sig_info_t *mux)
+{
+    const dbc_message_t *m = mi->msg;
+    bool has_sigs = m->signal_count > 0, word = has_sigs && word_form(m), muxed = mux != NULL && nv > 0;
+
+    emit(o, "CODEC_BODY int %s_pack_body(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n", local,
+         mi->func);
+    if (word)
+        emit(o, "    uint64_t w = 0;\n\n");
+    else if (has_sigs)
+        emit(o, "    uint64_t u;\n\n");
+    if (word)
+        emit_word_check(o, true, m->dlc);
+    else
+        emit_size_check(o, m->dlc);
+    /* The byte form writes dst_p as it goes, so it checks the multiplexor first; the word form stores
+     * once at the end, and its one switch both checks and packs. */
+    if (muxed && !word) {
+        emit(o, "    switch (src_p->%s) {\n", mux->field);
+        for (size_t v = 0; v < nv; v++)
+            emit(o, "    case %u:\n", (unsigned)vals[v]);
+        emit(o, "        break;\n    default:\n        return -EINVAL;\n    }\n");
+    }
+    if (!word)
+        emit(o, "    memset(dst_p, 0, %uu);\n", (unsigned)m->dlc);
+    emit_group(o, mi, true, false, 0, "    ");
+    if (muxed) {
+        emit(o, "    switch (src_p->%s) {\n", mux->field);
+        for (size_t v = 0; v < nv; v++) {
+            emit(o, "    case %u:\n", (unsigned)vals[v]);
+            emit_group(o, mi, true, true, vals[v], "        ");
+            emit(o, "        break;\n");
+        }
+        emit(o, "    default:\n        %s\n    }\n", word ? "return -EINVAL;" : "break;");
+    }
+    if (word) {
+        emit_word_check(o, false, m->dlc);
+        emit_word_store(o, m->dlc);
+    }
+    emit(o, "    return %u;\n}\n\n", (unsigned)m->dlc);
+}
+
+/* The body of unpack, named @local_unpack_body. Every field is written once: the frame's signals, 0 for
+ * the other multiplex groups' fields (no memset of the struct first). */
+static void emit_unpack_body(out_t *o, const msg_info_t *mi, const char *local, const uint32_t *vals,
+                             size_t nv, const sig_info_t *mux)
+{
+    const dbc_message_t *m = mi->msg;
+    bool has_sigs = m->signal_count > 0, word = has_sigs && word_form(m), muxed = mux != NULL && nv > 0;
+
+    emit(o, "CODEC_BODY int %s_unpack_body(%s_t *dst_p, const uint8_t *src_p, size_t size)\n{\n", local,
+         mi->func);
+    bool uses_word = word && unpack_uses_word(m);
+
+    if (uses_word)
+        emit(o, "    uint64_t w;\n\n");
+    else if (has_sigs && !word)
+        emit(o, "    uint64_t u;\n\n");
+    if (word) {
+        emit_word_check(o, true, m->dlc);
+        if (uses_word)
+            emit_word_load(o, m->dlc);
+        emit_word_check(o, false, m->dlc);
+    } else {
+        emit_size_check(o, m->dlc);
+    }
+    if (!has_sigs)
+        emit(o, "    memset(dst_p, 0, sizeof(*dst_p));\n");
+    emit_group(o, mi, false, false, 0, "    ");
+    if (muxed) {
+        emit(o, "    switch (dst_p->%s) {\n", mux->field);
+        for (size_t v = 0; v < nv; v++) {
+            emit(o, "    case %u:\n", (unsigned)vals[v]);
+            emit_group(o, mi, false, true, vals[v], "        ");
+            emit_zero_groups(o, mi, false, vals[v], "        ");
+            emit(o, "        break;\n");
+        }
+        emit(o, "    default:\n");
+        emit_zero_groups(o, mi, true, 0, "        ");
+        emit(o, "        return -EINVAL;\n    }\n");
+    }
+    emit(o, "    return 0;\n}\n\n");
 }
 
 static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
@@ -842,59 +985,19 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
     for (size_t i = 0; i < m->signal_count; i++)
         if (mi->sigs[i].sig == m->multiplexor)
             mux = &mi->sigs[i];
-    bool has_sigs = m->signal_count > 0;
+    const char *local = mi->func + strlen(g->pfx.snake) + 1;
 
     emit(o, "/* %s */\n\n", m->name);
-    bool word = has_sigs && word_form(m);
-
-    emit(o, "int %s_pack(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n", mi->func, mi->func);
-    if (word)
-        emit(o, "    uint64_t w = 0;\n\n");
-    else if (has_sigs)
-        emit(o, "    uint64_t u;\n\n");
-    emit_size_check(o, m->dlc);
-    if (mux != NULL && nv > 0) {
-        emit(o, "    switch (src_p->%s) {\n", mux->field);
-        for (size_t v = 0; v < nv; v++)
-            emit(o, "    case %u:\n", (unsigned)vals[v]);
-        emit(o, "        break;\n    default:\n        return -EINVAL;\n    }\n");
-    }
-    if (!word)
-        emit(o, "    memset(dst_p, 0, %uu);\n", (unsigned)m->dlc);
-    emit_group(o, mi, true, false, 0, "    ");
-    if (mux != NULL && nv > 0) {
-        emit(o, "    switch (src_p->%s) {\n", mux->field);
-        for (size_t v = 0; v < nv; v++) {
-            emit(o, "    case %u:\n", (unsigned)vals[v]);
-            emit_group(o, mi, true, true, vals[v], "        ");
-            emit(o, "        break;\n");
-        }
-        emit(o, "    default:\n        break;\n    }\n");
-    }
-    if (word)
-        emit_word_store(o, m->dlc);
-    emit(o, "    return %u;\n}\n\n", (unsigned)m->dlc);
-
-    emit(o, "int %s_unpack(%s_t *dst_p, const uint8_t *src_p, size_t size)\n{\n", mi->func, mi->func);
-    if (word)
-        emit(o, "    uint64_t u, w;\n\n");
-    else if (has_sigs)
-        emit(o, "    uint64_t u;\n\n");
-    emit_size_check(o, m->dlc);
-    if (word)
-        emit_word_load(o, m->dlc);
-    emit(o, "    memset(dst_p, 0, sizeof(*dst_p));\n");
-    emit_group(o, mi, false, false, 0, "    ");
-    if (mux != NULL && nv > 0) {
-        emit(o, "    switch (dst_p->%s) {\n", mux->field);
-        for (size_t v = 0; v < nv; v++) {
-            emit(o, "    case %u:\n", (unsigned)vals[v]);
-            emit_group(o, mi, false, true, vals[v], "        ");
-            emit(o, "        break;\n");
-        }
-        emit(o, "    default:\n        return -EINVAL;\n    }\n");
-    }
-    emit(o, "    return 0;\n}\n\n");
+    emit_pack_body(o, mi, local, vals, nv, mux);
+    emit_unpack_body(o, mi, local, vals, nv, mux);
+    emit(o,
+         "int %s_pack(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n"
+         "    return %s_pack_body(dst_p, src_p, size);\n}\n\n",
+         mi->func, mi->func, local);
+    emit(o,
+         "int %s_unpack(%s_t *dst_p, const uint8_t *src_p, size_t size)\n{\n"
+         "    return %s_unpack_body(dst_p, src_p, size);\n}\n\n",
+         mi->func, mi->func, local);
 
     emit(o,
          "void %s_init(%s_t *msg_p)\n{\n    if (msg_p != NULL)\n        memset(msg_p, 0, "
@@ -902,13 +1005,13 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
          mi->func, mi->func);
 
     emit(o,
-         "static int %s_pack_any(uint8_t *dst_p, const void *src_p, size_t size)\n{\n"
-         "    return %s_pack(dst_p, src_p, size);\n}\n\n",
-         mi->func + strlen(g->pfx.snake) + 1, mi->func);
+         "CODEC_TABLE_FN int %s_pack_any(uint8_t *dst_p, const void *src_p, size_t size)\n{\n"
+         "    return %s_pack_body(dst_p, src_p, size);\n}\n\n",
+         local, local);
     emit(o,
-         "static int %s_unpack_any(void *dst_p, const uint8_t *src_p, size_t size)\n{\n"
-         "    return %s_unpack(dst_p, src_p, size);\n}\n\n",
-         mi->func + strlen(g->pfx.snake) + 1, mi->func);
+         "CODEC_TABLE_FN int %s_unpack_any(void *dst_p, const uint8_t *src_p, size_t size)\n{\n"
+         "    return %s_unpack_body(dst_p, src_p, size);\n}\n\n",
+         local, local);
 
     for (size_t i = 0; i < m->signal_count; i++) {
         const sig_info_t *si = &mi->sigs[i];
@@ -972,14 +1075,14 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
             }
             emit(o, ";\n}\n\n");
         }
-        const char *local = si->func + strlen(g->pfx.snake) + 1;
+        const char *sig_local = si->func + strlen(g->pfx.snake) + 1;
         emit(o,
              "static uint64_t %s_encode_any(double value)\n{\n    return (uint64_t)%s_encode(value);\n}\n\n",
-             local, si->func);
-        emit(o, "static double %s_decode_any(uint64_t raw)\n{\n    return %s_decode((%s)raw);\n}\n\n", local,
-             si->func, si->type);
+             sig_local, si->func);
+        emit(o, "static double %s_decode_any(uint64_t raw)\n{\n    return %s_decode((%s)raw);\n}\n\n",
+             sig_local, si->func, si->type);
         emit(o, "static bool %s_is_in_range_any(uint64_t raw)\n{\n    return %s_is_in_range((%s)raw);\n}\n\n",
-             local, si->func, si->type);
+             sig_local, si->func, si->type);
     }
     free(vals);
 }
@@ -1063,33 +1166,66 @@ static void emit_source(gen_t *g, out_t *o)
     emit(o, "/* %s_msgs.c - generated by dbc2c from %s. Do not edit: change the DBC. */\n", p,
          g->source_name);
     emit(o, "#include \"%s_msgs.h\"\n\n#include <errno.h>\n#include <math.h>\n#include <string.h>\n\n", p);
-    /* The word form's load and store (word_form()): one memory access on a little-endian target; left
-     * to itself the compiler reads a word built from bytes back byte by byte. */
     emit(o,
-         "/* The first n (1..8) bytes of a payload as a little-endian word, and back. n is a constant at "
-         "every\n"
-         " * call: on a little-endian target the pieces are one load or store each (8 bytes: one), in "
-         "registers\n"
-         " * (a 7-byte copy through memory would make the word's load wait for three narrow stores). */\n"
-         "static inline uint64_t load_le(const uint8_t *p, size_t n)\n{\n    uint64_t w = 0;\n\n"
-         "#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__\n    size_t k = 0;\n\n"
-         "    if (n == 8) {\n        memcpy(&w, p, 8);\n        return w;\n    }\n"
-         "    if (n & 4u) {\n        uint32_t x;\n\n        memcpy(&x, p, 4);\n        w = x;\n        k = "
-         "4;\n    }\n"
-         "    if (n & 2u) {\n        uint16_t x;\n\n        memcpy(&x, p + k, 2);\n"
-         "        w |= (uint64_t)x << (8u * k);\n        k += 2;\n    }\n"
-         "    if (n & 1u)\n        w |= (uint64_t)p[k] << (8u * k);\n"
-         "#else\n    for (size_t b = n; b-- > 0;)\n        w = w << 8 | p[b];\n#endif\n    return w;\n}\n\n"
-         "static inline void store_le(uint8_t *p, size_t n, uint64_t w)\n{\n"
-         "#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__\n    size_t k = 0;\n\n"
-         "    if (n == 8) {\n        memcpy(p, &w, 8);\n        return;\n    }\n"
-         "    if (n & 4u) {\n        uint32_t x = (uint32_t)w;\n\n        memcpy(p, &x, 4);\n        k = "
-         "4;\n    }\n"
-         "    if (n & 2u) {\n        uint16_t x = (uint16_t)(w >> (8u * k));\n\n        memcpy(p + k, &x, "
-         "2);\n"
-         "        k += 2;\n    }\n"
-         "    if (n & 1u)\n        p[k] = (uint8_t)(w >> (8u * k));\n"
-         "#else\n    for (size_t b = 0; b < n; b++, w >>= 8)\n        p[b] = (uint8_t)w;\n#endif\n}\n\n");
+         "/* gcc and clang: a failed argument check is the rare path, and each message's codec body is\n"
+         " * inlined into both its typed function and the table's generic one, so a call through the table\n"
+         " * is one call, not a call and then a jump on to the typed function. (gcc would fold the two\n"
+         " * equal bodies back into one and a jump to it, hence no_icf on the table's.) */\n"
+         "#if defined(__GNUC__)\n#define CODEC_UNLIKELY(x) __builtin_expect(!!(x), 0)\n"
+         "#define CODEC_BODY static inline __attribute__((always_inline))\n#else\n"
+         "#define CODEC_UNLIKELY(x) (x)\n#define CODEC_BODY static inline\n#endif\n"
+         "#if defined(__has_attribute)\n#if __has_attribute(no_icf)\n"
+         "#define CODEC_TABLE_FN static __attribute__((no_icf))\n#endif\n#endif\n"
+         "#ifndef CODEC_TABLE_FN\n#define CODEC_TABLE_FN static\n#endif\n\n");
+    emit(
+        o,
+        "/* The word form sign-extends a signed signal by shifting its top bit to bit 63 and back with an\n"
+        " * arithmetic shift. Converting such a uint64_t to int64_t and shifting a negative value right\n"
+        " * are implementation-defined in C11 (two's complement and arithmetic in gcc and clang); a\n"
+        " * compiler that did otherwise stops here. */\n"
+        "_Static_assert((int64_t)UINT64_C(0x8000000000000000) == INT64_MIN, \"uint64_t to int64_t wraps\");\n"
+        "_Static_assert((INT64_C(-8) >> 2) == -2, \"the right shift of a negative value is "
+        "arithmetic\");\n\n");
+    /* The word form's load and store (word_form()): whole words on a little-endian target; left to
+     * itself the compiler reads a word built from bytes back byte by byte. */
+    emit(
+        o,
+        "/* The first n (1..8) bytes of a payload as a little-endian word, and back. n is a constant at\n"
+        " * every call. On a little-endian target 8, 4, 2 and 1 bytes are one load or store; 5 to 7 are two\n"
+        " * 4-byte ones that overlap, 3 two 2-byte ones (the bytes in both are read twice, or written twice\n"
+        " * with the same value): never a byte outside the n, and no narrow store a wide load must wait for. "
+        "*/\n"
+        "static inline uint64_t load_le(const uint8_t *p, size_t n)\n{\n"
+        "#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__\n"
+        "    uint64_t w;\n    uint32_t a, b;\n    uint16_t c, d;\n\n"
+        "    switch (n) {\n"
+        "    case 8:\n        memcpy(&w, p, 8);\n        return w;\n"
+        "    case 5:\n    case 6:\n    case 7:\n        memcpy(&a, p, 4);\n        memcpy(&b, p + n - 4, "
+        "4);\n"
+        "        return a | (uint64_t)b << (8u * (n - 4));\n"
+        "    case 4:\n        memcpy(&a, p, 4);\n        return a;\n"
+        "    case 3:\n        memcpy(&c, p, 2);\n        memcpy(&d, p + 1, 2);\n"
+        "        return c | (uint64_t)d << 8;\n"
+        "    case 2:\n        memcpy(&c, p, 2);\n        return c;\n"
+        "    case 1:\n        return p[0];\n"
+        "    default:\n        return 0; /* n is 1..8 */\n    }\n"
+        "#else\n    uint64_t w = 0;\n\n    for (size_t b = n; b-- > 0;)\n        w = w << 8 | p[b];\n"
+        "    return w;\n#endif\n}\n\n"
+        "static inline void store_le(uint8_t *p, size_t n, uint64_t w)\n{\n"
+        "#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__\n"
+        "    uint32_t a = (uint32_t)w, b;\n    uint16_t c = (uint16_t)w, d;\n\n"
+        "    switch (n) {\n"
+        "    case 8:\n        memcpy(p, &w, 8);\n        break;\n"
+        "    case 5:\n    case 6:\n    case 7:\n        b = (uint32_t)(w >> (8u * (n - 4)));\n"
+        "        memcpy(p, &a, 4);\n        memcpy(p + n - 4, &b, 4);\n        break;\n"
+        "    case 4:\n        memcpy(p, &a, 4);\n        break;\n"
+        "    case 3:\n        d = (uint16_t)(w >> 8);\n        memcpy(p, &c, 2);\n        memcpy(p + 1, &d, "
+        "2);\n"
+        "        break;\n"
+        "    case 2:\n        memcpy(p, &c, 2);\n        break;\n"
+        "    case 1:\n        p[0] = (uint8_t)w;\n        break;\n"
+        "    default:\n        break; /* n is 1..8 */\n    }\n"
+        "#else\n    for (size_t b = 0; b < n; b++, w >>= 8)\n        p[b] = (uint8_t)w;\n#endif\n}\n\n");
     for (size_t k = 0; k < g->count; k++) {
         emit_codec(g, o, &g->msgs[k]);
         emit_phys(g, o, &g->msgs[k]);
