@@ -4,7 +4,7 @@
 # ($(DBC_LIB_SRCS), common/mk/dbc.mk) and its own source without libecbs.a (which holds the generated code) and before any generated
 # header exists. Its output lands in $(GEN)/ and is never edited by hand.
 
-DBC2C_SRCS := tools/dbc2c/dbc2c.c $(DBC_LIB_SRCS)
+DBC2C_SRCS := tools/dbc2c/dbc2c.c $(DBC_CLI_SRCS)
 $(eval $(call boot_program,dbc2c,$(DBC2C_SRCS)))
 PROGRAMS += $(BIN)/dbc2c
 CHECK_SRCS += tools/dbc2c/dbc2c.c

@@ -8,3 +8,7 @@ DBC_LIB_SRCS += common/dbc_model.c       # look-ups, attribute defaults, derived
 DBC_LIB_SRCS += common/dbc_codec.c       # bit numbering, raw extract/insert, raw <-> physical
 LIB_SRCS += $(DBC_LIB_SRCS)
 CHECK_SRCS += $(DBC_LIB_SRCS)
+# The DBC's generators (dbc2c, secoc-gen, shift-ref-gen): the library and the command line they share
+# (tools/dbc_cli: it prints, so it is theirs, not libecbs.a's).
+DBC_CLI_SRCS := tools/dbc_cli/dbc_cli.c $(DBC_LIB_SRCS)
+CHECK_SRCS += tools/dbc_cli/dbc_cli.c

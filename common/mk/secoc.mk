@@ -15,7 +15,7 @@ $(eval $(call unit_test,test_secoc_keys,tests/unit/test_secoc_keys.c))
 $(eval $(call unit_test,test_secoc_link,tests/unit/test_secoc_link.c))
 
 # The profile's tables from the DBC (secoc-gen, a boot program like dbc2c).
-SECOC_GEN_SRCS := tools/secoc_gen/secoc_gen.c $(DBC_LIB_SRCS)
+SECOC_GEN_SRCS := tools/secoc_gen/secoc_gen.c $(DBC_CLI_SRCS)
 $(eval $(call boot_program,secoc-gen,$(SECOC_GEN_SRCS)))
 CHECK_SRCS += tools/secoc_gen/secoc_gen.c
 $(GEN)/ecbs_secoc.h $(GEN)/ecbs_secoc.c &: dbc/ecbs.dbc $(BIN)/secoc-gen

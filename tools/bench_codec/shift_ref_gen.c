@@ -25,8 +25,12 @@
 #include <string.h>
 
 #include "dbc.h"
+#include "tools/dbc_cli/dbc_cli.h"
 
 static const char *prog = "shift-ref-gen";
+static const char about[] = /* --help, after the usage line */
+    "Writes the codec benchmark's shift-and-mask reference: per message, unpack and pack\n"
+    "with each signal's shift and mask as constants, and the table bench_shift_ref[].\n";
 
 #define MAX_SIGNALS 64u /* BENCH_SHIFT_REF_MAX_SIGNALS: the benchmark's raw array */
 
@@ -137,31 +141,16 @@ static void put_message(FILE *o, const dbc_message_t *m, size_t i)
 int main(int argc, char **argv)
 {
     dbc_t *dbc = NULL;
-    dbc_error_t err;
+    const char *out = NULL;
     FILE *o;
     size_t n = 0;
+    int rc = dbc_cli_start(argc, argv, prog, "FILE.c", about, &out, &dbc);
 
-    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        printf("usage: %s -o FILE.c DBC\nWrites the codec benchmark's shift-and-mask reference: per message, "
-               "unpack and pack\nwith each signal's shift and mask as constants, and the table "
-               "bench_shift_ref[].\n",
-               prog);
-        return 0;
-    }
-    if (argc != 4 || strcmp(argv[1], "-o") != 0) {
-        fprintf(stderr, "usage: %s -o FILE.c DBC (see --help)\n", prog);
-        return 2;
-    }
-    if (dbc_parse_file(argv[3], &dbc, &err) != 0) {
-        char buf[2 * DBC_ERROR_TEXT + 32];
-
-        dbc_error_format(&err, buf, sizeof(buf));
-        fprintf(stderr, "%s: %s\n", prog, buf);
-        return 2;
-    }
-    o = fopen(argv[2], "w");
+    if (rc >= 0)
+        return rc;
+    o = fopen(out, "w");
     if (o == NULL) {
-        perror(argv[2]);
+        perror(out);
         dbc_free(dbc);
         return 2;
     }
@@ -193,7 +182,7 @@ int main(int argc, char **argv)
     fprintf(o, "};\nconst size_t bench_shift_ref_count = %zu;\n", n);
     dbc_free(dbc);
     if (fclose(o) != 0) {
-        perror(argv[2]);
+        perror(out);
         return 2;
     }
     return 0;

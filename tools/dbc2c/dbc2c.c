@@ -16,6 +16,7 @@
  * word where every signal is Intel, byte by byte otherwise.
  */
 #include "dbc.h"
+#include "tools/dbc_cli/dbc_cli.h"
 
 #include <errno.h>
 #include <math.h>
@@ -1439,14 +1440,8 @@ int main(int argc, char **argv)
         return 2;
     }
     dbc_t *dbc = NULL;
-    dbc_error_t err;
-    int rc = dbc_parse_file_opt(input, &opt, &dbc, &err);
-    if (rc != 0) {
-        char buf[2 * DBC_ERROR_TEXT + 32];
-        dbc_error_format(&err, buf, sizeof(buf));
-        fprintf(stderr, "%s\n", buf);
-        return 2;
-    }
+    if (dbc_cli_load(NULL, input, &opt, &dbc) != 0)
+        return 2; /* the error as "file:line:col: message", the form tests/dbc/errors.txt holds */
     g.dbc = dbc;
     const char *slash = strrchr(input, '/');
     g.source_name = slash != NULL ? slash + 1 : input;

@@ -22,9 +22,13 @@
 
 #include "can_fd.h"
 #include "dbc.h"
+#include "tools/dbc_cli/dbc_cli.h"
 #include "secoc_frame.h" /* SECOC_TRAILER_LEN (its header only: nothing of libcrypto is linked) */
 
 static const char *prog = "secoc-gen";
+static const char about[] = /* --help, after the usage line */
+    "Writes DIR/ecbs_secoc.[ch], the security profile's tables, from the DBC's\n"
+    "SecOCFrameLength, SecOCSyncId and SecOCSyncCycleTime attributes (docs/SECURITY.md).\n";
 
 static unsigned attr_uint(const dbc_attr_value_t *v)
 {
@@ -158,28 +162,12 @@ static int write_out(const char *dir, const char *name, const dbc_t *dbc, unsign
 int main(int argc, char **argv)
 {
     dbc_t *dbc = NULL;
-    dbc_error_t err;
+    const char *dir = NULL;
     unsigned nm = 0, ns = 0;
-    int rc;
+    int rc = dbc_cli_start(argc, argv, prog, "DIR", about, &dir, &dbc);
 
-    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        printf("usage: %s -o DIR DBC\nWrites DIR/ecbs_secoc.[ch], the security profile's tables, from the "
-               "DBC's\n"
-               "SecOCFrameLength, SecOCSyncId and SecOCSyncCycleTime attributes (docs/SECURITY.md).\n",
-               prog);
-        return 0;
-    }
-    if (argc != 4 || strcmp(argv[1], "-o") != 0) {
-        fprintf(stderr, "usage: %s -o DIR DBC (see --help)\n", prog);
-        return 2;
-    }
-    if (dbc_parse_file(argv[3], &dbc, &err) != 0) {
-        char buf[2 * DBC_ERROR_TEXT + 32];
-
-        dbc_error_format(&err, buf, sizeof(buf));
-        fprintf(stderr, "%s: %s\n", prog, buf);
-        return 2;
-    }
+    if (rc >= 0)
+        return rc;
     rc = check(dbc);
     for (size_t i = 0; rc == 0 && i < dbc->message_count; i++)
         nm += attr_uint(dbc_message_attr(dbc, &dbc->messages[i], "SecOCFrameLength")) > 0;
@@ -190,8 +178,7 @@ int main(int argc, char **argv)
         rc = 2;
     }
     if (rc == 0)
-        rc = write_out(argv[2], "ecbs_secoc.h", dbc, nm, ns) ||
-             write_out(argv[2], "ecbs_secoc.c", dbc, nm, ns);
+        rc = write_out(dir, "ecbs_secoc.h", dbc, nm, ns) || write_out(dir, "ecbs_secoc.c", dbc, nm, ns);
     dbc_free(dbc);
     return rc;
 }
