@@ -82,8 +82,14 @@ CSTD    := -std=c11 -D_GNU_SOURCE
 OPT     ?= -O2 -g
 CFLAGS  ?=
 CPPFLAGS_ALL = -I. -Icommon -I$(GEN) -DECBS_VERSION='"$(VERSION)"' $(PKG_CFLAGS)
-CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(CFLAGS)
-LDLIBS_ALL   = $(PKG_LIBS) -lm
+# -fno-math-errno: sqrt is then the one instruction it is in IEEE arithmetic, not a call
+# into libm for negative inputs (common/exact_math.h); no result changes.
+MATHFLAGS := -fno-math-errno
+CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(MATHFLAGS) $(CFLAGS)
+# libm, unless a program's fragment empties LIBM for it (common/mk/exact_math.mk):
+# a program that maps libm pays ~300 kB of resident memory for it.
+LIBM         := -lm
+LDLIBS_ALL   = $(PKG_LIBS) $(LIBM)
 
 # Sanitizer variant: unit tests and the in-process simulator are also built with
 # ASan + UBSan into $(BUILD)/asan/ and run by `make test` on the host (ASan's

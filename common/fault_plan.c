@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "exact_math.h"
+
 #include "ecbs_assert.h"
 #include "ecbs_msgs.h"
 #include "errmsg.h"
@@ -104,7 +106,7 @@ static int seconds_to_us(const char *s, uint64_t *us)
 
     if (parse_double(s, &v) != 0 || v < 0.0 || v > 1e6)
         return -EINVAL;
-    *us = (uint64_t)llround(v * 1e6);
+    *us = (uint64_t)ecbs_llround(v * 1e6);
     return 0;
 }
 

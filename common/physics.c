@@ -5,6 +5,8 @@
 
 #include <math.h>
 
+#include "exact_math.h"
+
 double phys_kmh_to_mps(double v_kmh)
 {
     return v_kmh / 3.6;
@@ -240,5 +242,5 @@ double phys_machine_torque_for_regen_W(const phys_machine_t *m, double p_W, doub
 
     if (disc < 0.0)
         disc = 0.0;
-    return 2.0 * fixed / (w + sqrt(disc));
+    return 2.0 * fixed / (w + ecbs_sqrt(disc));
 }

@@ -11,6 +11,7 @@
 
 #include "bms.h"
 #include "ecbs_assert.h"
+#include "exact_math.h"
 #include "ocv.h"
 #include "physics.h"
 
@@ -45,7 +46,7 @@ static double ramp(double x, double zero_at, double full_at)
 
 static double fmin3(double a, double b, double c)
 {
-    return fmin(a, fmin(b, c));
+    return ecbs_fmin(a, ecbs_fmin(b, c));
 }
 
 double bms_capacity_Ah(const bms_cfg_t *cfg, int pack)
@@ -59,8 +60,8 @@ double bms_charge_accept_A(const bms_cfg_t *cfg, int pack, double soc, double vo
     const bms_pack_cfg_t *p = &cfg->pack[pack];
     const double cap_A = p->chg_crate * bms_capacity_Ah(cfg, pack);
     const double f_soc = ramp(soc * 100.0, p->chg_soc_full_pct, p->chg_soc_derate_pct);
-    const double f_t = fmin(ramp(temperature_C, p->chg_tmin_C, p->chg_tmin_C + p->t_band_C),
-                            ramp(temperature_C, p->chg_tmax_C, p->chg_tmax_C - p->t_band_C));
+    const double f_t = ecbs_fmin(ramp(temperature_C, p->chg_tmin_C, p->chg_tmin_C + p->t_band_C),
+                                 ramp(temperature_C, p->chg_tmax_C, p->chg_tmax_C - p->t_band_C));
     const double f_v = ramp(voltage_V, p->chg_max_V, p->chg_max_V - p->chg_band_V);
 
     return cap_A * fmin3(f_soc, f_t, f_v);
@@ -72,8 +73,8 @@ double bms_discharge_avail_A(const bms_cfg_t *cfg, int pack, double soc, double 
     const bms_pack_cfg_t *p = &cfg->pack[pack];
     const double cap_A = p->dsg_crate * bms_capacity_Ah(cfg, pack);
     const double f_soc = ramp(soc * 100.0, p->dsg_soc_min_pct, p->dsg_soc_derate_pct);
-    const double f_t = fmin(ramp(temperature_C, p->dsg_tmin_C, p->dsg_tmin_C + p->t_band_C),
-                            ramp(temperature_C, p->dsg_tmax_C, p->dsg_tmax_C - p->t_band_C));
+    const double f_t = ecbs_fmin(ramp(temperature_C, p->dsg_tmin_C, p->dsg_tmin_C + p->t_band_C),
+                                 ramp(temperature_C, p->dsg_tmax_C, p->dsg_tmax_C - p->t_band_C));
     const double f_v = ramp(voltage_V, p->uv_V, p->uv_V + p->dsg_band_V);
 
     return cap_A * fmin3(f_soc, f_t, f_v);
@@ -285,7 +286,7 @@ static void count(bms_t *s, double dt_s, double solar_A)
     if (cb != BMS_NONE && s->pack[cb].sense_ok &&
         s->pack[cb].last.switch_fb == ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_CHARGE_BUS) {
         const double v = s->pack[cb].last.voltage_V;
-        const double regen_A = fmax(0.0, s->pack[cb].last.current_A - solar_A);
+        const double regen_A = ecbs_fmax(0.0, s->pack[cb].last.current_A - solar_A);
 
         s->solar_Ah += solar_A * dt_s / 3600.0;
         s->solar_Wh += phys_power_W(v, solar_A) * dt_s / 3600.0;
@@ -296,7 +297,7 @@ static void count(bms_t *s, double dt_s, double solar_A)
     const int db = s->cur_dsg;
 
     if (s->fallback && db != BMS_NONE && s->pack[db].sense_ok) {
-        const double regen_A = fmax(0.0, s->pack[db].last.current_A);
+        const double regen_A = ecbs_fmax(0.0, s->pack[db].last.current_A);
 
         s->regen_Ah += regen_A * dt_s / 3600.0;
         s->regen_Wh += phys_power_W(s->pack[db].last.voltage_V, regen_A) * dt_s / 3600.0;
@@ -513,7 +514,7 @@ static void limits(bms_t *s, double solar_A, bms_out_t *out)
 
     for (int p = 0; p < BMS_PACKS; p++)
         if (p == db || p == cb)
-            v_max = v_max == 0.0 ? c->pack[p].chg_max_V : fmin(v_max, c->pack[p].chg_max_V);
+            v_max = v_max == 0.0 ? c->pack[p].chg_max_V : ecbs_fmin(v_max, c->pack[p].chg_max_V);
     out->charge_voltage_max_V = v_max;
     s->fallback = out->fallback;
 }

@@ -9,6 +9,7 @@
 
 #include "ebc_alloc.h"
 #include "ecbs_assert.h"
+#include "exact_math.h"
 #include "physics.h"
 
 /* The inputs the start-up grace follows (common/startup_grace.h). */
@@ -338,7 +339,7 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
     double lever_raw_pct = 0.0, lever_max_pct = 0.0;
     if (lever_valid) {
         lever_raw_pct = clamp(0.5 * (in->lever1_pct + in->lever2_pct), 0.0, 100.0);
-        lever_max_pct = clamp(fmax(in->lever1_pct, in->lever2_pct), 0.0, 100.0);
+        lever_max_pct = clamp(ecbs_fmax(in->lever1_pct, in->lever2_pct), 0.0, 100.0);
         if (fabs(in->lever1_pct - in->lever2_pct) > c->lever_tolerance_pct) {
             if (!s->disagreeing)
                 s->disagree_since_us = now_us;
@@ -436,7 +437,7 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
 
     /* ---- wheel speeds, slip ---- */
     bool baseline = c->single_motor_baseline;
-    double v_ref_kmh = wheel_ok ? fmax(in->front_speed_kmh, in->rear_speed_kmh) : 0.0;
+    double v_ref_kmh = wheel_ok ? ecbs_fmax(in->front_speed_kmh, in->rear_speed_kmh) : 0.0;
     double v_wheel_kmh = wheel_ok ? (baseline ? in->rear_speed_kmh : in->front_speed_kmh) : 0.0;
     /*
      * Vehicle speed for the slip: the faster wheel, or - when both wheels
@@ -447,9 +448,9 @@ void ebc_step(ebc_t *s, const ebc_in_t *in, uint64_t now_us, ebc_out_t *out)
      * ratio bound keeps it near them in any case.
      */
     if (wheel_ok) {
-        double decel_mps2 = fmax(-in->accel_mps2, 0.0) + c->slip_ref_margin_mps2;
+        double decel_mps2 = ecbs_fmax(-in->accel_mps2, 0.0) + c->slip_ref_margin_mps2;
         double carried_kmh = s->v_est_kmh - phys_mps_to_kmh(decel_mps2 * dt_s);
-        s->v_est_kmh = clamp(fmax(carried_kmh, v_ref_kmh), v_ref_kmh, V_EST_MAX_RATIO * v_ref_kmh + 1.0);
+        s->v_est_kmh = clamp(ecbs_fmax(carried_kmh, v_ref_kmh), v_ref_kmh, V_EST_MAX_RATIO * v_ref_kmh + 1.0);
     } else {
         s->v_est_kmh = 0.0;
     }
