@@ -85,7 +85,10 @@ CPPFLAGS_ALL = -I. -Icommon -I$(GEN) -DECBS_VERSION='"$(VERSION)"' $(PKG_CFLAGS)
 # -fno-math-errno: sqrt is then the one instruction it is in IEEE arithmetic, not a call
 # into libm for negative inputs (common/exact_math.h); no result changes.
 MATHFLAGS := -fno-math-errno
-CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(MATHFLAGS) $(CFLAGS)
+# Each function and object in its own section, and the linker drops those no one
+# calls: 36 to 48 kB less of each daemon's own pages resident (docs/BENCH.md, "Memory").
+SECTIONFLAGS := -ffunction-sections -fdata-sections -Wl,--gc-sections
+CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(MATHFLAGS) $(SECTIONFLAGS) $(CFLAGS)
 # libm, unless a program's fragment empties LIBM for it (common/mk/exact_math.mk):
 # a program that maps libm pays ~300 kB of resident memory for it.
 LIBM         := -lm
