@@ -136,22 +136,10 @@ static void check_binary(const char *name, double (*mine)(double, double),
                  (unsigned long long)want);
 }
 
-/* The header's functions are inline: these give them addresses. */
-static double my_round(double x)
-{
-    return ecbs_round(x);
-}
+/* ecbs_sqrt is inline: this gives it an address. */
 static double my_sqrt(double x)
 {
     return ecbs_sqrt(x);
-}
-static double my_fmin(double x, double y)
-{
-    return ecbs_fmin(x, y);
-}
-static double my_fmax(double x, double y)
-{
-    return ecbs_fmax(x, y);
 }
 
 /* llround's result is unspecified when it does not fit; these are the cases
@@ -170,12 +158,12 @@ static void test_edges(void **state)
     (void)state;
     for (size_t i = 0; i < N_EDGE + N_NAN; i++) {
         const double x = edge_value(i);
-        check_unary("round", my_round, libm_round, x);
+        check_unary("round", ecbs_round, libm_round, x);
         check_unary("sqrt", my_sqrt, libm_sqrt, x);
         check_llround(x);
         for (size_t j = 0; j < N_EDGE + N_NAN; j++) {
-            check_binary("fmin", my_fmin, libm_fmin, x, edge_value(j));
-            check_binary("fmax", my_fmax, libm_fmax, x, edge_value(j));
+            check_binary("fmin", ecbs_fmin, libm_fmin, x, edge_value(j));
+            check_binary("fmax", ecbs_fmax, libm_fmax, x, edge_value(j));
         }
     }
 }
@@ -203,7 +191,7 @@ static void test_random_unary(void **state)
     (void)state;
     for (long i = 0; i < N_RANDOM; i++) {
         const double x = random_double();
-        check_unary("round", my_round, libm_round, x);
+        check_unary("round", ecbs_round, libm_round, x);
         check_unary("sqrt", my_sqrt, libm_sqrt, x);
         check_llround(x);
     }
@@ -217,9 +205,27 @@ static void test_random_binary(void **state)
         /* a quarter of the pairs equal in value, or the two zeros */
         const uint64_t r = rng();
         const double y = (r & 3) ? random_double() : (r & 4) ? x : -x;
-        check_binary("fmin", my_fmin, libm_fmin, x, y);
-        check_binary("fmax", my_fmax, libm_fmax, x, y);
+        check_binary("fmin", ecbs_fmin, libm_fmin, x, y);
+        check_binary("fmax", ecbs_fmax, libm_fmax, x, y);
     }
+}
+
+/* The EBC's linear lever uses x for pow(x, 1) (nodes/ebc/ebc.c): the same bits
+ * for every finite x, those of its lever range [0, 1] first. */
+static void test_pow_one_is_identity(void **state)
+{
+    (void)state;
+    static double (*volatile libm_pow)(double, double) = pow;
+    for (long i = 0; i < 2 * N_RANDOM; i++) {
+        double x = (i & 1) ? random_double() : (double)(rng() >> 11) / 0x1p53;
+        if (!isfinite(x))
+            continue;
+        if (bits_of(libm_pow(x, 1.0)) != bits_of(x))
+            fail_msg("pow(%a, 1) is %a, not x", x, libm_pow(x, 1.0));
+    }
+    for (size_t i = 0; i < N_EDGE; i++)
+        if (isfinite(edge[i]))
+            assert_true(bits_of(libm_pow(edge[i], 1.0)) == bits_of(edge[i]));
 }
 
 int main(void)
@@ -229,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_known_values),
         cmocka_unit_test(test_random_unary),
         cmocka_unit_test(test_random_binary),
+        cmocka_unit_test(test_pow_one_is_identity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
