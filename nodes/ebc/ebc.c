@@ -10,6 +10,7 @@
 #include "ebc_alloc.h"
 #include "ecbs_assert.h"
 #include "exact_math.h"
+#include "lazy_pow.h"
 #include "physics.h"
 
 /* The inputs the start-up grace follows (common/startup_grace.h). */
@@ -111,13 +112,16 @@ static bool lever_channel_valid(double pct)
     return finite_in(pct, 0.0, 100.0 + LEVER_RANGE_SLACK_pct);
 }
 
-/* Lever travel -> demanded deceleration: dead band, then x^exp up to decel_max. */
+/* Lever travel -> demanded deceleration: dead band, then x^exp up to decel_max.
+ * With the default exponent 1 that is x itself, which is what libm's pow(x, 1)
+ * returns (test_exact_math checks it bit for bit), so the linear lever needs
+ * no libm; another exponent loads it (lazy_pow.h, checked by ebc_cfg_check). */
 static double lever_to_decel(const ebc_cfg_t *c, double lever_pct)
 {
     if (lever_pct <= c->lever_deadband_pct)
         return 0.0;
     double x = clamp((lever_pct - c->lever_deadband_pct) / (100.0 - c->lever_deadband_pct), 0.0, 1.0);
-    return c->decel_max_mps2 * pow(x, c->lever_curve_exp);
+    return c->decel_max_mps2 * (c->lever_curve_exp == 1.0 ? x : lazy_pow(x, c->lever_curve_exp));
 }
 
 /* Table II level from the demanded deceleration, each boundary with its own hysteresis band. */

@@ -10,6 +10,7 @@
 
 #include "ebc.h"
 #include "errmsg.h"
+#include "lazy_pow.h"
 #include "params.h"
 #include "startup_grace.h"
 #include "vehicle.h"
@@ -130,5 +131,11 @@ int ebc_cfg_check(const ebc_cfg_t *cfg, char *err, size_t err_len)
         cfg->veh.eta_g <= 0.0 || cfg->veh.baseline_eta <= 0.0)
         return errmsg(err, err_len, -EINVAL,
                       "[vehicle] wheel_radius_m, mass_kg, eta_g, eta_c and baseline_eta must be positive");
+    /* Only a non-linear lever needs pow: libm is loaded now, while a failure can still be reported. */
+    if (cfg->lever_curve_exp != 1.0) {
+        char why[160];
+        if (lazy_pow_load(why, sizeof(why)) < 0)
+            return errmsg(err, err_len, -ENOENT, "[ebc] lever_curve_exp = %g: %s", cfg->lever_curve_exp, why);
+    }
     return 0;
 }
