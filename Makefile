@@ -85,14 +85,16 @@ CPPFLAGS_ALL = -I. -Icommon -I$(GEN) -DECBS_VERSION='"$(VERSION)"' $(PKG_CFLAGS)
 # -fno-math-errno: sqrt is then the one instruction it is in IEEE arithmetic, not a call
 # into libm for negative inputs (common/exact_math.h); no result changes.
 MATHFLAGS := -fno-math-errno
-# Each function and object in its own section, and the linker drops those no one
-# calls: 36 to 48 kB less of each daemon's own pages resident (docs/BENCH.md, "Memory").
-SECTIONFLAGS := -ffunction-sections -fdata-sections -Wl,--gc-sections
+# Each function and object in its own section, and the linker (GC_SECTIONS, on the
+# link lines through LDLIBS_ALL) drops those no one calls: 36 to 48 kB less of each
+# daemon's own pages resident (docs/BENCH.md, "Memory").
+SECTIONFLAGS := -ffunction-sections -fdata-sections
+GC_SECTIONS  := -Wl,--gc-sections
 CFLAGS_ALL   = $(CSTD) $(OPT) $(WARN) $(MATHFLAGS) $(SECTIONFLAGS) $(CFLAGS)
 # libm, unless a program's fragment empties LIBM for it (common/mk/exact_math.mk):
 # a program that maps libm pays ~300 kB of resident memory for it.
 LIBM         := -lm
-LDLIBS_ALL   = $(PKG_LIBS) $(LIBM)
+LDLIBS_ALL   = $(PKG_LIBS) $(LIBM) $(GC_SECTIONS)
 
 # Sanitizer variant: unit tests and the in-process simulator are also built with
 # ASan + UBSan into $(BUILD)/asan/ and run by `make test` on the host (ASan's
