@@ -10,11 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "exact_math.h"
-
 #include "ecbs_assert.h"
 #include "ecbs_msgs.h"
 #include "errmsg.h"
+#include "exact_math.h"
 
 #define FAULT_FILE_MAX (1u << 20) /* a scenario file is a few kB; refuse anything absurd */
 

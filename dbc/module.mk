@@ -51,9 +51,12 @@ $(FUZZ_DIR)/fuzz_dbc_parser: tests/fuzz/fuzz_dbc_parser.c $(DBC_LIB_SRCS) common
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -Icommon -o $@ tests/fuzz/fuzz_dbc_parser.c $(DBC_LIB_SRCS) -lm
 
-$(FUZZ_DIR)/fuzz_codec: tests/fuzz/fuzz_codec.c $(GEN)/ecbs_msgs.c $(GEN)/ecbs_msgs.h $(GEN)/tl_msgs.c $(GEN)/tl_msgs.h
+# (the generated encoders round with common/exact_math.c)
+$(FUZZ_DIR)/fuzz_codec: tests/fuzz/fuzz_codec.c $(GEN)/ecbs_msgs.c $(GEN)/ecbs_msgs.h $(GEN)/tl_msgs.c $(GEN)/tl_msgs.h \
+                        common/exact_math.c common/exact_math.h
 	@mkdir -p $(@D)
-	$(FUZZ_CC) $(FUZZ_CFLAGS) -Icommon -I$(GEN) -o $@ tests/fuzz/fuzz_codec.c $(GEN)/ecbs_msgs.c $(GEN)/tl_msgs.c -lm
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -Icommon -I$(GEN) -o $@ tests/fuzz/fuzz_codec.c $(GEN)/ecbs_msgs.c $(GEN)/tl_msgs.c \
+	  common/exact_math.c -lm
 
 # $(call fuzz_run,TARGET,SECONDS,SEED_DIRS): the corpus grows in $(FUZZ_DIR)/corpus/TARGET;
 # a crash leaves $(FUZZ_DIR)/TARGET-crash-* and fails the step with the log's tail.

@@ -26,7 +26,8 @@ CHECK_SRCS += tests/fuzz/fuzz_config.c tests/fuzz/fuzz_cycle.c tests/fuzz/fuzz_f
 
 FUZZ_CONFIG_SRCS := tests/fuzz/fuzz_config.c common/params.c common/errmsg.c common/fault_plan.c \
                     nodes/plant/plant_cfg.c nodes/plant/plant.c nodes/plant/tyre.c nodes/plant/pack.c \
-                    nodes/plant/rider.c common/ocv.c common/vehicle.c common/physics.c $(GEN)/ecbs_msgs.c
+                    nodes/plant/rider.c common/ocv.c common/vehicle.c common/physics.c $(GEN)/ecbs_msgs.c \
+                    common/exact_math.c
 $(FUZZ_DIR)/fuzz_config: $(FUZZ_CONFIG_SRCS) tests/fuzz/fuzz_file.h common/params.h common/fault_plan.h
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_INC) $(PKG_CFLAGS) -o $@ $(FUZZ_CONFIG_SRCS) $(PKG_LIBS) -lm
@@ -35,10 +36,10 @@ $(FUZZ_DIR)/fuzz_cycle: tests/fuzz/fuzz_cycle.c nodes/plant/cycle_file.c common/
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_INC) -o $@ tests/fuzz/fuzz_cycle.c nodes/plant/cycle_file.c common/errmsg.c -lm
 
-$(FUZZ_DIR)/fuzz_faults: tests/fuzz/fuzz_faults.c common/fault_plan.c common/errmsg.c $(GEN)/ecbs_msgs.c
+$(FUZZ_DIR)/fuzz_faults: tests/fuzz/fuzz_faults.c common/fault_plan.c common/errmsg.c $(GEN)/ecbs_msgs.c common/exact_math.c
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(FUZZ_CFLAGS) $(FUZZ_INC) -o $@ tests/fuzz/fuzz_faults.c common/fault_plan.c common/errmsg.c \
-	  $(GEN)/ecbs_msgs.c -lm
+	  $(GEN)/ecbs_msgs.c common/exact_math.c -lm
 
 # $(call fuzz_long,TARGET,EXTRA_SEED_DIRS[,MAX_LEN]): a bounded run into a scratch corpus, its numbers, then
 # the merge.
