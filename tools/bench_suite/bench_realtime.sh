@@ -119,9 +119,11 @@ vcan_part() {
     for name in echo ebc gen bms plant; do
         [[ -r /proc/${bg_pid[$name]}/status ]] || say "warning: $name (pid ${bg_pid[$name]}) gone before the window's end"
     done
+    mkdir -p "$dir/smaps" || fail "cannot make $dir/smaps"
     for name in echo ebc gen bms plant; do
         echo "$name ${bg_pid[$name]} ${sw_a[$name]:-0} $(status_field "${bg_pid[$name]}" voluntary_ctxt_switches) \
 $(sub "$t_b" "$t_a") $(status_field "${bg_pid[$name]}" VmHWM)" >>"$dir/procs.txt"
+        cp "/proc/${bg_pid[$name]}/smaps" "$dir/smaps/$name.txt" 2>/dev/null
     done
 
     wait "${bg_pid[plant]}"
@@ -212,6 +214,20 @@ load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 rate() { awk -v n="$1" '$1 == n { printf "%.1f", ($4 - $3) / $5 }' "$work/procs.txt"; }
 hwm() { awk -v n="$1" '$1 == n { print $6 }' "$work/procs.txt"; }
 base_rate=$(rate echo)
+# rss_by_mapping NAME: its resident kB at the window's end, summed per mapping from its smaps, as
+# "libc N libm N program N ld.so N heap N stack N anonymous N other N" (docs/BENCH.md "Memory")
+rss_by_mapping() {
+    awk '/^[0-9a-f]+-[0-9a-f]+ / {
+            f = $6; n = split(f, p, "/"); b = p[n]; k = "other"
+            if (f == "") k = "anonymous"; else if (f == "[heap]") k = "heap"; else if (f ~ /^\[stack/) k = "stack"
+            else if (b ~ /^libc\.so/) k = "libc"; else if (b ~ /^libm\.so/) k = "libm"
+            else if (b ~ /^ld-linux/) k = "ld.so"; else if (b ~ /^ecbs-/) k = "program"
+            next }
+        /^Rss:/ { kB[k] += $2 }
+        END { printf "libc %d libm %d program %d ld.so %d heap %d stack %d anonymous %d other %d\n", kB["libc"],
+                kB["libm"], kB["program"], kB["ld.so"], kB["heap"], kB["stack"], kB["anonymous"], kB["other"] }' \
+        "$work/smaps/$1.txt" 2>/dev/null
+}
 
 # --- the daemons' own counters: "real time: W wake-ups, S steps (...), O overruns, ..., R receive batches, T send batches, M timer moves"
 rt_field() { sed -n "s/.*real time:.*[ (]\([0-9]*\) $2.*/\1/p" "$work/logs/$1.log" | tail -n1; }
@@ -273,6 +289,8 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
         st=$(rt_field "$n" steps)
         printf '%s    "%s": {"wakeups_per_s": %s, "vs_minimal": %s, "vmhwm_kB": %s' "$sep" "$n" "$(rate $n)" \
             "$(div "$(rate $n)" "$base_rate")" "$(hwm $n)"
+        [[ -r $work/smaps/$n.txt ]] && rss_by_mapping "$n" | awk '{ printf ", \"rss_kB_by_mapping\": {"
+            for (i = 1; i < NF; i += 2) printf "%s\"%s\": %s", (i > 1 ? ", " : ""), $i, $(i + 1); printf "}" }'
         if [[ -n $st && $st -gt 0 ]]; then
             printf ', "steps": %s, "overruns": %s, "stalls": %s, "longest_stall_us": %s, "syscalls_per_step": %s, "rx_batches_per_step": %s, "tx_batches_per_step": %s, "frames_out_per_step": %s, "frames_in_per_step": %s' \
                 "$st" "$(rt_field "$n" overruns)" "$(stalls "$n")" "$(longest_stall "$n")" \
@@ -309,6 +327,10 @@ for n in echo ebc gen bms plant; do
     else
         row "$n" "$(rate $n)" "$(div "$(rate $n)" "$base_rate")" "$(hwm $n)" - - - -
     fi
+done
+echo "  resident kB per mapping at the window's end (smaps):"
+for n in echo ebc gen bms plant; do
+    [[ -r $work/smaps/$n.txt ]] && printf '    %-6s %s\n' "$n" "$(rss_by_mapping "$n")"
 done
 echo "  lever change -> first EBC_BrakeCmd: p50 $lever_p50 us, p99 $lever_p99 us over $lever_n changes"
 echo "  minimal node request -> answer:     p50 $ping_p50 us, p99 $ping_p99 us over $ping_n requests"
