@@ -5,6 +5,7 @@ PLANT_LOGIC_SRCS := nodes/plant/plant.c nodes/plant/tyre.c nodes/plant/pack.c no
 CHECK_SRCS += $(PLANT_LOGIC_SRCS)
 
 $(eval $(call unit_test,test_plant,tests/unit/test_plant.c $(PLANT_LOGIC_SRCS)))
+$(eval $(call unit_test,test_tyre,tests/unit/test_tyre.c nodes/plant/tyre.c))
 $(eval $(call unit_test,test_plant_io,tests/unit/test_plant_io.c $(PLANT_LOGIC_SRCS)))
 
 # Start-up shared by ecbs-plant and ecbs-sim (tables, checks, cycle file, name). It reads the EBC's
