@@ -25,10 +25,22 @@ static double interp(const double *x, const double *y, size_t n, double at)
         return y[0];
     if (at >= x[n - 1])
         return y[n - 1];
-    size_t i = 1;
+    /*
+     * The first i in 1..n-1 with at <= x[i] (n-1 if none), by halving: the
+     * segment a linear scan from the left picks, in log2(n) steps.
+     */
+    size_t lo = 0, hi = n - 1; /* x[lo] < at, and at <= x[hi] or hi == n-1 */
 
-    while (i < n - 1 && at > x[i])
-        i++;
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+
+        if (at > x[mid])
+            lo = mid;
+        else
+            hi = mid;
+    }
+    size_t i = hi;
+
     return y[i - 1] + (y[i] - y[i - 1]) * (at - x[i - 1]) / (x[i] - x[i - 1]);
 }
 

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "minmax.h"
 #include "physics.h"
 
 #define PLANT_TWO_PI 6.283185307179586
@@ -79,6 +80,10 @@ void plant_init(plant_t *p, const plant_cfg_t *cfg, double v0_mps)
     p->v_mps = v0_mps;
     p->omega_f = p->omega_r = v0_mps / cfg->veh.wheel_radius_m;
     p->gen_temp_C = cfg->ambient_C;
+    p->weight_N = cfg->veh.mass_kg * PHYS_G_MPS2;
+    p->grade_N = p->weight_N * sin(atan(cfg->grade_pct / 100.0));
+    p->gen_m = vehicle_gen_machine(&cfg->veh);
+    p->rear_m = vehicle_rear_machine(&cfg->veh);
 }
 
 /* First-order lag toward @target; tau <= 0 means follow at once. */
@@ -142,11 +147,11 @@ static double wheel_force(plant_t *p, double *omega, bool *sliding, double fz_N,
         *omega = 0.0;
         *sliding = false;
         *slip_out = 0.0;
-        return f_demand > 0.0 ? fmin(f_demand, f_cap) : 0.0;
+        return f_demand > 0.0 ? minmax_fmin(f_demand, f_cap) : 0.0;
     }
     if (f_demand >= 0.0) {
         /* Traction: the rear controller's traction control keeps the force under the limit. */
-        double f = fmin(f_demand, f_cap);
+        double f = minmax_fmin(f_demand, f_cap);
         double k = p->cfg.tyre_slip ? tyre_kappa_for_mu(ty, f / fz_N) : 0.0;
 
         *sliding = false;
@@ -185,13 +190,55 @@ static double wheel_force(plant_t *p, double *omega, bool *sliding, double fz_N,
     return -tyre_mu(ty, k) * fz_N;
 }
 
-static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider, double dt_s)
+/* What the nodes' commands and the rider's hands ask of the actuators: the same in every substep of a tick.
+ */
+typedef enum { REAR_OFF, REAR_REGEN, REAR_DRIVE } rear_demand_t;
+
+typedef struct {
+    double hyd_target_N; /* the hydraulic force to follow, >= 0 */
+    double gen_set_A;    /* the generator's phase current setpoint while there is a pack to charge */
+    rear_demand_t rear;  /* with a pack on the discharge bus: */
+    double rear_Nm;      /* REAR_REGEN: the (negative) torque; REAR_DRIVE: before the power limit */
+} tick_demand_t;
+
+static void tick_demand(const plant_t *p, const plant_in_t *in, const plant_rider_t *rider, tick_demand_t *d)
+{
+    const plant_cfg_t *c = &p->cfg;
+    double lever_pct = 0.5 * (rider->lever1_pct + rider->lever2_pct);
+
+    /* Hydraulic brake: the EBC's modulator, or the lever's mechanical path when the EBC is silent. */
+    /* A silent EBC, or one in FAULT (lever not trusted), leaves the rider's mechanical path braking. */
+    double hyd_target = (in->brake_status == RX_OK && !in->brake_fault)
+                            ? in->hyd_force_req_N
+                            : lever_pct / 100.0 * c->hyd_lever_full_N;
+
+    d->hyd_target_N = minmax_fmax(hyd_target, 0.0);
+    /* Front generator: the power stage follows the setpoint while there is a pack to charge. */
+    d->gen_set_A = (in->gen_cmd_status == RX_OK && in->gen_enable)
+                       ? minmax_fmax(in->gen_phase_current_setpoint_A, 0.0)
+                       : 0.0;
+    /* Rear motor: throttle demand under the EBC's limit; no valid limit, no torque. */
+    d->rear = REAR_OFF;
+    d->rear_Nm = 0.0;
+    if (in->rear_status == RX_OK) {
+        if (in->rear_mode == ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_REGEN) {
+            d->rear = REAR_REGEN;
+            d->rear_Nm = -minmax_fmax(in->rear_regen_torque_req_Nm, 0.0);
+        } else if (in->rear_mode != ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_CUTOFF) {
+            double t = clampd(rider->throttle_pct, 0.0, 100.0) / 100.0 * c->rear_torque_max_Nm;
+
+            d->rear = REAR_DRIVE;
+            d->rear_Nm = minmax_fmin(t, minmax_fmax(in->rear_torque_limit_Nm, 0.0));
+        }
+    }
+}
+
+static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, double dt_s)
 {
     const plant_cfg_t *c = &p->cfg;
     const vehicle_params_t *veh = &c->veh;
     const double r = veh->wheel_radius_m;
     plant_truth_t *tr = &p->truth;
-    double lever_pct = 0.5 * (rider->lever1_pct + rider->lever2_pct);
 
     follow_switch_commands(p, in, dt_s);
     int chg = pack_on_bus(p, ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_CHARGE_BUS);
@@ -201,40 +248,27 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
     double ff = clampd(
         phys_front_load_fraction(veh->static_front_fraction, veh->cg_height_m, veh->wheelbase_m, -p->a_mps2),
         0.0, 1.0);
-    double w_N = veh->mass_kg * PHYS_G_MPS2;
+    double w_N = p->weight_N;
 
     tr->front_load_fraction = ff;
 
-    /* Hydraulic brake: the EBC's modulator, or the lever's mechanical path when the EBC is silent. */
-    /* A silent EBC, or one in FAULT (lever not trusted), leaves the rider's mechanical path braking. */
-    double hyd_target = (in->brake_status == RX_OK && !in->brake_fault)
-                            ? in->hyd_force_req_N
-                            : lever_pct / 100.0 * c->hyd_lever_full_N;
-
-    p->hyd_force_N = lag(p->hyd_force_N, fmax(hyd_target, 0.0), c->hyd_tau_s, dt_s);
+    p->hyd_force_N = lag(p->hyd_force_N, dem->hyd_target_N, c->hyd_tau_s, dt_s);
     double hyd_front_Nm = phys_wheel_torque_Nm(p->hyd_force_N * ff, r);
     double hyd_rear_Nm = phys_wheel_torque_Nm(p->hyd_force_N * (1.0 - ff), r);
 
-    /* Front generator: the power stage follows the setpoint while there is a pack to charge. */
-    double i_set =
-        (in->gen_cmd_status == RX_OK && in->gen_enable) ? fmax(in->gen_phase_current_setpoint_A, 0.0) : 0.0;
+    double i_set = dem->gen_set_A;
+
     if (chg < 0 || p->omega_f <= 0.0)
         i_set = 0.0;
     p->gen_phase_A = lag(p->gen_phase_A, i_set, c->gen_tau_s, dt_s);
     double gen_T = phys_torque_Nm(veh->kt_Nm_per_A, p->gen_phase_A);
 
-    /* Rear motor: throttle demand under the EBC's limit; no valid limit, no torque. */
     double rear_target = 0.0;
 
-    if (in->rear_status == RX_OK && dsg >= 0) {
-        if (in->rear_mode == ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_REGEN) {
-            rear_target = -fmax(in->rear_regen_torque_req_Nm, 0.0);
-        } else if (in->rear_mode != ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_CUTOFF) {
-            rear_target = clampd(rider->throttle_pct, 0.0, 100.0) / 100.0 * c->rear_torque_max_Nm;
-            rear_target = fmin(rear_target, fmax(in->rear_torque_limit_Nm, 0.0));
-            if (p->omega_r > 0.0)
-                rear_target = fmin(rear_target, c->rear_power_max_W / p->omega_r);
-        }
+    if (dem->rear != REAR_OFF && dsg >= 0) {
+        rear_target = dem->rear_Nm;
+        if (dem->rear == REAR_DRIVE && p->omega_r > 0.0)
+            rear_target = minmax_fmin(rear_target, c->rear_power_max_W / p->omega_r);
     }
     if (p->omega_r <= 0.0 && rear_target < 0.0)
         rear_target = 0.0;
@@ -246,8 +280,8 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
     bool front_was_sliding = p->front_sliding, rear_was_sliding = p->rear_sliding;
     double fx_f =
         wheel_force(p, &p->omega_f, &p->front_sliding, ff * w_N, 0.0, gen_T + hyd_front_Nm, dt_s, &slip_f);
-    double rear_drive = fmax(p->rear_torque_Nm, 0.0),
-           rear_brake = hyd_rear_Nm + fmax(-p->rear_torque_Nm, 0.0);
+    double rear_drive = minmax_fmax(p->rear_torque_Nm, 0.0),
+           rear_brake = hyd_rear_Nm + minmax_fmax(-p->rear_torque_Nm, 0.0);
     double fx_r = wheel_force(p, &p->omega_r, &p->rear_sliding, (1.0 - ff) * w_N, rear_drive, rear_brake,
                               dt_s, &slip_r);
 
@@ -262,7 +296,7 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
 
     if (v > 0.0)
         resist = c->crr * w_N + 0.5 * c->air_density_kg_m3 * c->cda_m2 * v * v;
-    double grade = w_N * sin(atan(c->grade_pct / 100.0));
+    double grade = p->grade_N;
     double f_net = fx_f + fx_r - resist - grade;
     double a = f_net / veh->mass_kg;
     double v_new = v + a * dt_s;
@@ -287,28 +321,34 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
     bool paper = c->profile == PLANT_PROFILE_PAPER;
     double w_f = 0.5 * (omega_f0 + p->omega_f), w_r = 0.5 * (omega_r0 + p->omega_r);
     double gen_mech_W = gen_T * w_f;
-    phys_machine_t gen_m = vehicle_gen_machine(veh), rear_m = vehicle_rear_machine(veh);
+    const phys_machine_t *gen_m = &p->gen_m, *rear_m = &p->rear_m;
     /* paper: constant eta_g; physical: copper, iron and friction losses of the machine */
-    double gen_elec_W = paper ? veh->eta_g * gen_mech_W : phys_machine_regen_W(&gen_m, gen_T, w_f);
-    double gen_bus_W = fmax(veh->eta_c * gen_elec_W, 0.0); /* after the voltage regulator (charging path) */
+    double gen_elec_W = paper ? veh->eta_g * gen_mech_W : phys_machine_regen_W(gen_m, gen_T, w_f);
+    double gen_bus_W =
+        minmax_fmax(veh->eta_c * gen_elec_W, 0.0); /* after the voltage regulator (charging path) */
     double rear_mech_W = p->rear_torque_Nm * w_r;
     double rear_bus_W; /* + drawn from the discharge bus */
 
     if (rear_mech_W >= 0.0)
-        rear_bus_W = (paper ? rear_mech_W : phys_machine_drive_W(&rear_m, p->rear_torque_Nm, w_r)) /
+        rear_bus_W = (paper ? rear_mech_W : phys_machine_drive_W(rear_m, p->rear_torque_Nm, w_r)) /
                      c->rear_inverter_eta;
     else if (paper)
         rear_bus_W = veh->baseline_eta * veh->eta_c * rear_mech_W; /* baseline regen: negative draw */
     else /* regen through the same charging electronics as the generator's */
-        rear_bus_W = -veh->eta_c * fmax(phys_machine_regen_W(&rear_m, -p->rear_torque_Nm, w_r), 0.0);
+        rear_bus_W = -veh->eta_c * minmax_fmax(phys_machine_regen_W(rear_m, -p->rear_torque_Nm, w_r), 0.0);
 
     double solar_W = (chg >= 0) ? c->solar_power_W : 0.0;
     double i_pack[2] = { 0.0, 0.0 };
     double gen_bus_A = 0.0;
 
     if (chg >= 0) {
+        double chg_W = gen_bus_W + solar_W;
+
         gen_bus_A = pack_current_for_power(&c->pack, &p->pack[chg], gen_bus_W);
-        i_pack[chg] += pack_current_for_power(&c->pack, &p->pack[chg], gen_bus_W + solar_W);
+        /* no sun: the same power to the same pack, the same current (a pure function, no second division) */
+        i_pack[chg] += memcmp(&chg_W, &gen_bus_W, sizeof(chg_W)) == 0
+                           ? gen_bus_A
+                           : pack_current_for_power(&c->pack, &p->pack[chg], chg_W);
     }
     if (dsg >= 0)
         i_pack[dsg] += pack_current_for_power(&c->pack, &p->pack[dsg], -rear_bus_W);
@@ -338,7 +378,7 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
     tr->rear_torque_Nm = p->rear_torque_Nm;
     tr->front_slip = slip_f;
     tr->rear_slip = slip_r;
-    tr->rear_regen_torque_Nm = fmax(-p->rear_torque_Nm, 0.0);
+    tr->rear_regen_torque_Nm = minmax_fmax(-p->rear_torque_Nm, 0.0);
     double brake_front_Nm = gen_T + hyd_front_Nm, brake_rear_Nm = rear_brake;
 
     tr->brake_work_Wh += phys_J_to_Wh((brake_front_Nm * w_f + brake_rear_Nm * w_r) * dt_s);
@@ -346,8 +386,8 @@ static void substep(plant_t *p, const plant_in_t *in, const plant_rider_t *rider
     if (brake_front_Nm + brake_rear_Nm > PLANT_BRAKING_MIN_Nm && v_new < v) {
         tr->brake_kinetic_Wh +=
             phys_J_to_Wh(phys_kinetic_energy_J(veh->mass_kg, v) - phys_kinetic_energy_J(veh->mass_kg, v_new));
-        tr->front_brake_Ns += fmax(-fx_f, 0.0) * dt_s;
-        tr->rear_brake_Ns += fmax(-fx_r, 0.0) * dt_s;
+        tr->front_brake_Ns += minmax_fmax(-fx_f, 0.0) * dt_s;
+        tr->rear_brake_Ns += minmax_fmax(-fx_r, 0.0) * dt_s;
     }
     tr->regen_energy_Wh += phys_J_to_Wh(gen_bus_W * dt_s);
     tr->regen_charge_Ah += gen_bus_A * dt_s / 3600.0;
@@ -373,8 +413,11 @@ void plant_step(plant_t *p, const plant_in_t *in, const plant_rider_t *rider, pl
         p->tyre = tyre_for_surface(c->surface_after);
         p->surface_changed = true;
     }
+    tick_demand_t dem;
+
+    tick_demand(p, in, rider, &dem);
     for (int i = 0; i < n; i++)
-        substep(p, in, rider, dt);
+        substep(p, in, &dem, dt);
 
     const double r = c->veh.wheel_radius_m;
     int chg = pack_on_bus(p, ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_CHARGE_BUS);

@@ -152,6 +152,10 @@ typedef struct {
     double gen_phase_A, gen_temp_C;
     double rear_torque_Nm;
     plant_truth_t truth;
+    /* what plant_init() derives once from cfg (cfg does not change after it) */
+    double weight_N;              /* mass * g */
+    double grade_N;               /* the weight's component along the road */
+    phys_machine_t gen_m, rear_m; /* the two machines of cfg.veh */
 } plant_t;
 
 /* plant_default_cfg() - Table IV vehicle in the chosen profile with documented defaults. */
@@ -159,7 +163,9 @@ void plant_default_cfg(plant_cfg_t *cfg, plant_profile_t profile);
 
 /*
  * plant_init() - start at @v0_mps (wheels rolling with it), packs at their
- * initial SOC, contactors open until the BMS closes them.
+ * initial SOC, contactors open until the BMS closes them. The plant keeps a
+ * copy of @cfg and what follows from it: change a parameter with a new
+ * plant_init(), not in p->cfg.
  */
 void plant_init(plant_t *p, const plant_cfg_t *cfg, double v0_mps);
 

@@ -177,7 +177,11 @@ static double root_newton(const tyre_mf_t *t, double mu, double *slope, long *ev
         *slope = s;
         double step = (mu - f) / s;
 
-        k = fmin(fmax(k + step, 0.0), t->kappa_peak);
+        k += step;
+        if (k < 0.0)
+            k = 0.0;
+        if (k > t->kappa_peak)
+            k = t->kappa_peak;
         /* quadratic convergence: after a step this small the error is ~1e-16 (curvature/slope < 50) */
         if (fabs(step) < 1e-8)
             break;
@@ -187,12 +191,15 @@ static double root_newton(const tyre_mf_t *t, double mu, double *slope, long *ev
 
 /*
  * Why skipping evaluations is exact. Let mu*(k) be the exact curve and f(k)
- * the computed tyre_mu(); |f - mu*| <= e everywhere on [0, 1]. Each step of
- * tyre_mu() rounds once (glibc's atan and sin are within 1 ulp) and B k is at
- * most ~1.6 on the stable branch of every surface, so e is a few 1e-15
- * (tests/unit/test_tyre.c measures it against long double: below 4e-16).
- * TYRE_MU_MARGIN is far above 2 e. mu* rises strictly on [0, k*] (its peak
- * k*; kappa_peak is within ~1e-8 of it, and f(kappa_peak) = mu_peak).
+ * the computed tyre_mu(); |f - mu*| <= e everywhere on [0, kappa_peak]. With
+ * u = 2^-53: B k rounds once (a relative u of k, at most ~u on mu since
+ * k mu' <= mu <= 1); atan and sin are within 1 ulp (glibc); B k - atan(B k)
+ * is exact (Sterbenz: B k <= 1.8 on every surface's stable branch); the
+ * rounding and the propagated error of each further step add up to about
+ * 19 u = 2.1e-15 at most. tests/unit/test_tyre.c measures e against long
+ * double: 2.5e-16. TYRE_MU_MARGIN (M) is 24 times the worst case of 2 e.
+ * mu* rises strictly on [0, k*] (k* its peak; kappa_peak is within ~1e-8 of
+ * it, and f(kappa_peak) = mu_peak).
  *  - If f(a) < mu - M, then a lies before the peak (around kappa_peak f is
  *    within 2 e of mu_peak, and mu <= mu_peak - M) and for every mid <= a:
  *    f(mid) <= mu*(mid) + e <= mu*(a) + e <= f(a) + 2 e < mu - M + 2 e < mu.

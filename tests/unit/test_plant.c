@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "physics.h"
+#include "nodes/plant/minmax.h"
 #include "nodes/plant/plant.h"
 #include "nodes/plant/plant_cfg.h"
 #include "nodes/plant/recorder.h"
@@ -52,6 +53,83 @@ static void test_tyre_curve(void **state)
     assert_int_equal(s, SURFACE_ICE);
     assert_string_equal(tyre_surface_name(SURFACE_WET), "wet");
     assert_int_not_equal(tyre_surface_from_name("gravel", &s), 0);
+}
+
+/*
+ * Cases: minmax_fmax() and minmax_fmin() return libm's fmax() and fmin()
+ * bit for bit on every pair of the special values: both zeros in both
+ * orders, NaNs of either sign (alone and two), infinities, subnormals and
+ * ordinary numbers. libm is called through a volatile pointer so the
+ * compiler cannot fold it.
+ */
+static void test_minmax_equals_libm(void **state)
+{
+    (void)state;
+    const double v[] = { 0.0, -0.0, 1.0, -1.0, INFINITY, -INFINITY, NAN, -NAN, 1e-310, -1e-310, 5.0, 3.0 };
+    double (*volatile lib_max)(double, double) = fmax, (*volatile lib_min)(double, double) = fmin;
+    const size_t n = sizeof(v) / sizeof(v[0]);
+
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++) {
+            double want_max = lib_max(v[i], v[j]), got_max = minmax_fmax(v[i], v[j]);
+            double want_min = lib_min(v[i], v[j]), got_min = minmax_fmin(v[i], v[j]);
+
+            assert_memory_equal(&want_max, &got_max, sizeof(double));
+            assert_memory_equal(&want_min, &got_min, sizeof(double));
+        }
+    }
+}
+
+/* The linear scan ocv.c's interpolation used before it halved: the reference for the test below. */
+static double interp_scan(const double *x, const double *y, size_t n, double at)
+{
+    if (at <= x[0])
+        return y[0];
+    if (at >= x[n - 1])
+        return y[n - 1];
+    size_t i = 1;
+
+    while (i < n - 1 && at > x[i])
+        i++;
+    return y[i - 1] + (y[i] - y[i - 1]) * (at - x[i - 1]) / (x[i] - x[i - 1]);
+}
+
+/*
+ * Cases: ocv_cell_V() and its inverse ocv_soc_pct() give, bit for bit, what
+ * a linear scan for the segment gives, on a sweep of 200 001 points across
+ * and past each table (every breakpoint and its neighbours one ulp either
+ * side among them) and on NaN.
+ */
+static void test_ocv_segment_search(void **state)
+{
+    (void)state;
+    const ocv_table_t *t = &ocv_nmc_generic;
+
+    for (int i = -50000; i <= 150000; i++) {
+        double soc = i / 1000.0, v = 2.7 + 1.6 * (i + 50000) / 200000.0;
+        double want = interp_scan(t->soc_pct, t->ocv_V, t->n, soc), got = ocv_cell_V(t, soc);
+
+        assert_memory_equal(&want, &got, sizeof(double));
+        want = interp_scan(t->ocv_V, t->soc_pct, t->n, v);
+        got = ocv_soc_pct(t, v);
+        assert_memory_equal(&want, &got, sizeof(double));
+    }
+    for (size_t k = 0; k < t->n; k++) {
+        const double at[] = { nextafter(t->soc_pct[k], -1e9), t->soc_pct[k], nextafter(t->soc_pct[k], 1e9) };
+        const double at_v[] = { nextafter(t->ocv_V[k], -1e9), t->ocv_V[k], nextafter(t->ocv_V[k], 1e9) };
+
+        for (int j = 0; j < 3; j++) {
+            double want = interp_scan(t->soc_pct, t->ocv_V, t->n, at[j]), got = ocv_cell_V(t, at[j]);
+
+            assert_memory_equal(&want, &got, sizeof(double));
+            want = interp_scan(t->ocv_V, t->soc_pct, t->n, at_v[j]);
+            got = ocv_soc_pct(t, at_v[j]);
+            assert_memory_equal(&want, &got, sizeof(double));
+        }
+    }
+    double want = interp_scan(t->soc_pct, t->ocv_V, t->n, NAN), got = ocv_cell_V(t, NAN);
+
+    assert_memory_equal(&want, &got, sizeof(double));
 }
 
 /*
@@ -535,6 +613,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tyre_curve),
+        cmocka_unit_test(test_minmax_equals_libm),
+        cmocka_unit_test(test_ocv_segment_search),
         cmocka_unit_test(test_pack_model),
         cmocka_unit_test(test_paper_stop_energy),
         cmocka_unit_test(test_physical_coast_down),
