@@ -86,12 +86,51 @@ void plant_init(plant_t *p, const plant_cfg_t *cfg, double v0_mps)
     p->rear_m = vehicle_rear_machine(&cfg->veh);
 }
 
+/*
+ * Memos. Between stops the hydraulic force decays exponentially towards 0
+ * and ends in the subnormal range (below 2.2e-308), where it settles at a
+ * value the lag no longer changes; every product, quotient and sum it then
+ * enters (the wheel torques, the force demand, the acceleration, the load
+ * split, the brake work) is a subnormal too, and each such operation costs
+ * the CPU a microcode assist of some 100 cycles: about half of a paper run's
+ * time went there. The generator's current and the rear torque (physical
+ * profile) decay the same way after a stop. Those computations are pure functions of a few inputs
+ * that stay the same substep after substep while the vehicle cruises or
+ * stands, so the last inputs and results are kept and reused when the
+ * inputs come again, compared bit for bit: the results are the very same
+ * bits, only not computed again.
+ */
+static bool memo_hit(const plant_memo_t *m, const double *in, size_t n)
+{
+    return m->valid && memcmp(m->in, in, n * sizeof(double)) == 0;
+}
+
+static void memo_keep(plant_memo_t *m, const double *in, size_t n_in, const double *out, size_t n_out)
+{
+    memcpy(m->in, in, n_in * sizeof(double));
+    memcpy(m->out, out, n_out * sizeof(double));
+    m->valid = true;
+}
+
 /* First-order lag toward @target; tau <= 0 means follow at once. */
 static double lag(double x, double target, double tau_s, double dt_s)
 {
     if (tau_s <= 0.0 || dt_s >= tau_s)
         return target;
     return x + (target - x) * dt_s / tau_s;
+}
+
+/* lag() through @m: a settled lag (its output equal to its input) costs a comparison. */
+static double lag_memo(plant_memo_t *m, double x, double target, double tau_s, double dt_s)
+{
+    const double key[4] = { x, target, tau_s, dt_s };
+
+    if (memo_hit(m, key, 4))
+        return m->out[0];
+    double y = lag(x, target, tau_s, dt_s);
+
+    memo_keep(m, key, 4, &y, 1);
+    return y;
 }
 
 static double clampd(double x, double lo, double hi)
@@ -133,14 +172,36 @@ static void follow_switch_commands(plant_t *p, const plant_in_t *in, double dt_s
  * accelerates it (+). Returns the longitudinal tyre force on the vehicle
  * (+ forward) and updates the wheel's angular speed and slip.
  */
-static double wheel_force(plant_t *p, double *omega, bool *sliding, double fz_N, double drive_torque_Nm,
-                          double brake_torque_Nm, double dt_s, double *slip_out)
+/* The slip that transmits @f_N on the load @fz_N (the stable branch), through @m, keyed also by the road. */
+static double slip_for_force(const plant_t *p, plant_memo_t *m, double f_N, double fz_N)
+{
+    const double key[3] = { f_N, fz_N, p->surface_changed ? 1.0 : 0.0 };
+
+    if (memo_hit(m, key, 3))
+        return m->out[0];
+    double k = tyre_kappa_for_mu(&p->tyre, f_N / fz_N);
+
+    memo_keep(m, key, 3, &k, 1);
+    return k;
+}
+
+/* @memo: this wheel's two memos, [0] its force demand and [1] its slip. */
+static double wheel_force(plant_t *p, double *omega, bool *sliding, plant_memo_t *memo, double fz_N,
+                          double drive_torque_Nm, double brake_torque_Nm, double dt_s, double *slip_out)
 {
     const double r = p->cfg.veh.wheel_radius_m;
     const tyre_mf_t *ty = &p->tyre;
     double v = p->v_mps;
     double f_cap = ty->mu_peak * fz_N;
-    double f_demand = (drive_torque_Nm - brake_torque_Nm) / r; /* + forward */
+    double f_demand; /* + forward */
+    const double key[2] = { drive_torque_Nm, brake_torque_Nm };
+
+    if (memo_hit(&memo[0], key, 2)) {
+        f_demand = memo[0].out[0];
+    } else {
+        f_demand = (drive_torque_Nm - brake_torque_Nm) / r;
+        memo_keep(&memo[0], key, 2, &f_demand, 1);
+    }
 
     if (v <= 0.0) {
         /* Standing: brakes hold, the drive pushes up to the friction limit. */
@@ -152,7 +213,7 @@ static double wheel_force(plant_t *p, double *omega, bool *sliding, double fz_N,
     if (f_demand >= 0.0) {
         /* Traction: the rear controller's traction control keeps the force under the limit. */
         double f = minmax_fmin(f_demand, f_cap);
-        double k = p->cfg.tyre_slip ? tyre_kappa_for_mu(ty, f / fz_N) : 0.0;
+        double k = p->cfg.tyre_slip ? slip_for_force(p, &memo[1], f, fz_N) : 0.0;
 
         *sliding = false;
         *omega = v * (1.0 + k) / r;
@@ -162,7 +223,7 @@ static double wheel_force(plant_t *p, double *omega, bool *sliding, double fz_N,
     double f_brake = -f_demand;
 
     if (!*sliding && f_brake <= f_cap) {
-        double k = p->cfg.tyre_slip ? tyre_kappa_for_mu(ty, f_brake / fz_N) : 0.0;
+        double k = p->cfg.tyre_slip ? slip_for_force(p, &memo[1], f_brake, fz_N) : 0.0;
 
         *omega = v * (1.0 - k) / r;
         *slip_out = k;
@@ -245,23 +306,50 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     int dsg = pack_on_bus(p, ECBS_BMS_PACK_SWITCH_CMD_PACK_A_SWITCH_DISCHARGE_BUS);
 
     /* Weight transfer (eq. 11) from the deceleration of the last substep. */
-    double ff = clampd(
-        phys_front_load_fraction(veh->static_front_fraction, veh->cg_height_m, veh->wheelbase_m, -p->a_mps2),
-        0.0, 1.0);
+    double ff;
+
+    if (memo_hit(&p->memo_ff, &p->a_mps2, 1)) {
+        ff = p->memo_ff.out[0];
+    } else {
+        ff = clampd(phys_front_load_fraction(veh->static_front_fraction, veh->cg_height_m, veh->wheelbase_m,
+                                             -p->a_mps2),
+                    0.0, 1.0);
+        memo_keep(&p->memo_ff, &p->a_mps2, 1, &ff, 1);
+    }
     double w_N = p->weight_N;
 
     tr->front_load_fraction = ff;
 
-    p->hyd_force_N = lag(p->hyd_force_N, dem->hyd_target_N, c->hyd_tau_s, dt_s);
-    double hyd_front_Nm = phys_wheel_torque_Nm(p->hyd_force_N * ff, r);
-    double hyd_rear_Nm = phys_wheel_torque_Nm(p->hyd_force_N * (1.0 - ff), r);
+    /* The hydraulic force and its torque at each wheel. */
+    const double hyd_key[4] = { p->hyd_force_N, dem->hyd_target_N, ff, dt_s };
+    double hyd[3]; /* the force, the front and the rear torque */
+
+    if (memo_hit(&p->memo_hyd, hyd_key, 4)) {
+        memcpy(hyd, p->memo_hyd.out, sizeof(hyd));
+    } else {
+        hyd[0] = lag(p->hyd_force_N, dem->hyd_target_N, c->hyd_tau_s, dt_s);
+        hyd[1] = phys_wheel_torque_Nm(hyd[0] * ff, r);
+        hyd[2] = phys_wheel_torque_Nm(hyd[0] * (1.0 - ff), r);
+        memo_keep(&p->memo_hyd, hyd_key, 4, hyd, 3);
+    }
+    p->hyd_force_N = hyd[0];
+    double hyd_front_Nm = hyd[1], hyd_rear_Nm = hyd[2];
 
     double i_set = dem->gen_set_A;
 
     if (chg < 0 || p->omega_f <= 0.0)
         i_set = 0.0;
-    p->gen_phase_A = lag(p->gen_phase_A, i_set, c->gen_tau_s, dt_s);
-    double gen_T = phys_torque_Nm(veh->kt_Nm_per_A, p->gen_phase_A);
+    p->gen_phase_A = lag_memo(&p->memo_lag[0], p->gen_phase_A, i_set, c->gen_tau_s, dt_s);
+    double gen[2]; /* the generator's torque and its force at the wheel */
+
+    if (memo_hit(&p->memo_gen, &p->gen_phase_A, 1)) {
+        memcpy(gen, p->memo_gen.out, sizeof(gen));
+    } else {
+        gen[0] = phys_torque_Nm(veh->kt_Nm_per_A, p->gen_phase_A);
+        gen[1] = phys_wheel_force_N(gen[0], r);
+        memo_keep(&p->memo_gen, &p->gen_phase_A, 1, gen, 2);
+    }
+    double gen_T = gen[0];
 
     double rear_target = 0.0;
 
@@ -272,18 +360,18 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     }
     if (p->omega_r <= 0.0 && rear_target < 0.0)
         rear_target = 0.0;
-    p->rear_torque_Nm = lag(p->rear_torque_Nm, rear_target, c->rear_tau_s, dt_s);
+    p->rear_torque_Nm = lag_memo(&p->memo_lag[1], p->rear_torque_Nm, rear_target, c->rear_tau_s, dt_s);
 
     /* Tyres. */
     double omega_f0 = p->omega_f, omega_r0 = p->omega_r;
     double slip_f = 0.0, slip_r = 0.0;
     bool front_was_sliding = p->front_sliding, rear_was_sliding = p->rear_sliding;
-    double fx_f =
-        wheel_force(p, &p->omega_f, &p->front_sliding, ff * w_N, 0.0, gen_T + hyd_front_Nm, dt_s, &slip_f);
+    double fx_f = wheel_force(p, &p->omega_f, &p->front_sliding, p->memo_wheel[0], ff * w_N, 0.0,
+                              gen_T + hyd_front_Nm, dt_s, &slip_f);
     double rear_drive = minmax_fmax(p->rear_torque_Nm, 0.0),
            rear_brake = hyd_rear_Nm + minmax_fmax(-p->rear_torque_Nm, 0.0);
-    double fx_r = wheel_force(p, &p->omega_r, &p->rear_sliding, (1.0 - ff) * w_N, rear_drive, rear_brake,
-                              dt_s, &slip_r);
+    double fx_r = wheel_force(p, &p->omega_r, &p->rear_sliding, p->memo_wheel[1], (1.0 - ff) * w_N,
+                              rear_drive, rear_brake, dt_s, &slip_r);
 
     if (p->front_sliding && !front_was_sliding)
         tr->front_locks++;
@@ -298,8 +386,18 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
         resist = c->crr * w_N + 0.5 * c->air_density_kg_m3 * c->cda_m2 * v * v;
     double grade = p->grade_N;
     double f_net = fx_f + fx_r - resist - grade;
-    double a = f_net / veh->mass_kg;
-    double v_new = v + a * dt_s;
+    const double accel_key[2] = { f_net, dt_s };
+    double accel[2]; /* the acceleration and the speed it adds in the substep */
+
+    if (memo_hit(&p->memo_accel, accel_key, 2)) {
+        memcpy(accel, p->memo_accel.out, sizeof(accel));
+    } else {
+        accel[0] = f_net / veh->mass_kg;
+        accel[1] = accel[0] * dt_s;
+        memo_keep(&p->memo_accel, accel_key, 2, accel, 2);
+    }
+    double a = accel[0];
+    double v_new = v + accel[1];
 
     if (v_new <= 0.0) {
         v_new = 0.0;
@@ -368,7 +466,7 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     tr->x_m = p->x_m;
     tr->v_mps = p->v_mps;
     tr->a_mps2 = p->a_mps2;
-    tr->f_regen_N = phys_wheel_force_N(gen_T, r);
+    tr->f_regen_N = gen[1];
     tr->f_hyd_N = p->hyd_force_N;
     tr->f_front_N = -fx_f;
     tr->f_rear_N = fx_r;
@@ -381,7 +479,16 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     tr->rear_regen_torque_Nm = minmax_fmax(-p->rear_torque_Nm, 0.0);
     double brake_front_Nm = gen_T + hyd_front_Nm, brake_rear_Nm = rear_brake;
 
-    tr->brake_work_Wh += phys_J_to_Wh((brake_front_Nm * w_f + brake_rear_Nm * w_r) * dt_s);
+    const double work_key[5] = { brake_front_Nm, brake_rear_Nm, w_f, w_r, dt_s };
+    double work_Wh;
+
+    if (memo_hit(&p->memo_work, work_key, 5)) {
+        work_Wh = p->memo_work.out[0];
+    } else {
+        work_Wh = phys_J_to_Wh((brake_front_Nm * w_f + brake_rear_Nm * w_r) * dt_s);
+        memo_keep(&p->memo_work, work_key, 5, &work_Wh, 1);
+    }
+    tr->brake_work_Wh += work_Wh;
     /* "braking": more than a residue of torque (the hydraulic lag decays towards 0, never to it) */
     if (brake_front_Nm + brake_rear_Nm > PLANT_BRAKING_MIN_Nm && v_new < v) {
         tr->brake_kinetic_Wh +=

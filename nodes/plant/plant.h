@@ -138,6 +138,16 @@ typedef struct {
     uint32_t front_locks, rear_locks; /* a wheel passed the tyre's friction peak while moving */
 } plant_truth_t;
 
+/*
+ * The last inputs (their bits) and results of one pure computation of the
+ * substep, to reuse when the next substep brings the same inputs (plant.c).
+ */
+typedef struct {
+    double in[5];
+    double out[3];
+    bool valid;
+} plant_memo_t;
+
 typedef struct {
     plant_cfg_t cfg;
     tyre_mf_t tyre;
@@ -156,6 +166,10 @@ typedef struct {
     double weight_N;              /* mass * g */
     double grade_N;               /* the weight's component along the road */
     phys_machine_t gen_m, rear_m; /* the two machines of cfg.veh */
+    /* see plant.c: the load split, the hydraulic force and torques, the generator's and the rear motor's
+     * lags, the generator torque, per wheel its force demand and its slip, the acceleration, the brake work
+     */
+    plant_memo_t memo_ff, memo_hyd, memo_lag[2], memo_gen, memo_wheel[2][2], memo_accel, memo_work;
 } plant_t;
 
 /* plant_default_cfg() - Table IV vehicle in the chosen profile with documented defaults. */

@@ -512,6 +512,64 @@ static void test_rider_urban_cycle(void **state)
 }
 
 /*
+ * Cases: the substep's memos (plant.c) change no bit. Two plants ride the
+ * same 4 urban stops (the hydraulic brake with its 20 ms lag, in the paper
+ * and the physical profile), one of them with every memo forgotten before
+ * each tick: the truth, the state and the outputs are equal byte for byte
+ * after every tick, and the ride did bring the hydraulic force into the
+ * subnormal range, where the memos matter most.
+ */
+static void test_memos_change_nothing(void **state)
+{
+    (void)state;
+    for (int prof = 0; prof < 2; prof++) {
+        plant_cfg_t cfg;
+        plant_t p[2];
+        plant_in_t in[2] = { { 0 }, { 0 } };
+        plant_rider_t hands[2] = { { 0 }, { 0 } };
+        plant_out_t out[2];
+        rider_t r[2];
+
+        plant_default_cfg(&cfg, prof ? PLANT_PROFILE_PHYSICAL : PLANT_PROFILE_PAPER);
+        rider_cfg_t rc = rider_defaults(&cfg);
+
+        rc.kind = RIDER_STOPS;
+        rc.events = 4;
+        bool subnormal = false;
+        long ticks = 0;
+
+        for (int i = 0; i < 2; i++)
+            ride_start(&r[i], &rc, &p[i], &cfg);
+        while (rider_step(&r[0], p[0].v_mps, p[0].x_m, cfg.tick_s, &hands[0]) && ticks < 100000) {
+            assert_true(rider_step(&r[1], p[1].v_mps, p[1].x_m, cfg.tick_s, &hands[1]));
+            memset(&p[1].memo_ff, 0, sizeof(p[1].memo_ff));
+            memset(&p[1].memo_hyd, 0, sizeof(p[1].memo_hyd));
+            memset(p[1].memo_lag, 0, sizeof(p[1].memo_lag));
+            memset(&p[1].memo_gen, 0, sizeof(p[1].memo_gen));
+            memset(p[1].memo_wheel, 0, sizeof(p[1].memo_wheel));
+            memset(&p[1].memo_accel, 0, sizeof(p[1].memo_accel));
+            memset(&p[1].memo_work, 0, sizeof(p[1].memo_work));
+            for (int i = 0; i < 2; i++)
+                ride_tick(&p[i], &rc, &hands[i], &in[i], &out[i]);
+            assert_memory_equal(&p[0].truth, &p[1].truth, sizeof(p[0].truth));
+            assert_memory_equal(&out[0], &out[1], sizeof(out[0]));
+            assert_memory_equal(p[0].pack, p[1].pack, sizeof(p[0].pack));
+            const double a[] = { p[0].v_mps,   p[0].x_m,         p[0].a_mps2,      p[0].omega_f,
+                                 p[0].omega_r, p[0].hyd_force_N, p[0].gen_phase_A, p[0].rear_torque_Nm };
+            const double b[] = { p[1].v_mps,   p[1].x_m,         p[1].a_mps2,      p[1].omega_f,
+                                 p[1].omega_r, p[1].hyd_force_N, p[1].gen_phase_A, p[1].rear_torque_Nm };
+
+            assert_memory_equal(a, b, sizeof(a));
+            if (fpclassify(p[0].hyd_force_N) == FP_SUBNORMAL)
+                subnormal = true;
+            ticks++;
+        }
+        assert_int_equal(r[0].events_done, 4);
+        assert_true(subnormal);
+    }
+}
+
+/*
  * Cases: the recorder takes peaks from the bus values it is given (GEN_Status)
  * and the paper's torque as Kt x peak bus current (0.5 x 52.6 = 26.3 N*m);
  * the SOC gain is regen charge over one pack (0.3 Ah / 30 Ah = 1 %, half of
@@ -612,19 +670,13 @@ static void test_params_build(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_tyre_curve),
-        cmocka_unit_test(test_minmax_equals_libm),
-        cmocka_unit_test(test_ocv_segment_search),
-        cmocka_unit_test(test_pack_model),
-        cmocka_unit_test(test_paper_stop_energy),
-        cmocka_unit_test(test_physical_coast_down),
-        cmocka_unit_test(test_contactors),
-        cmocka_unit_test(test_front_wheel_slides_on_ice),
-        cmocka_unit_test(test_rider_single_stop),
-        cmocka_unit_test(test_rider_urban_cycle),
-        cmocka_unit_test(test_recorder_summary_and_trace),
-        cmocka_unit_test(test_params_build),
-        cmocka_unit_test(test_hydraulic_lag_and_fallback),
+        cmocka_unit_test(test_tyre_curve),           cmocka_unit_test(test_minmax_equals_libm),
+        cmocka_unit_test(test_ocv_segment_search),   cmocka_unit_test(test_pack_model),
+        cmocka_unit_test(test_paper_stop_energy),    cmocka_unit_test(test_physical_coast_down),
+        cmocka_unit_test(test_contactors),           cmocka_unit_test(test_front_wheel_slides_on_ice),
+        cmocka_unit_test(test_rider_single_stop),    cmocka_unit_test(test_rider_urban_cycle),
+        cmocka_unit_test(test_memos_change_nothing), cmocka_unit_test(test_recorder_summary_and_trace),
+        cmocka_unit_test(test_params_build),         cmocka_unit_test(test_hydraulic_lag_and_fallback),
     };
 
     return cmocka_run_group_tests_name("plant", tests, NULL, NULL);
