@@ -427,10 +427,12 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     double rear_mech_W = p->rear_torque_Nm * w_r;
     double rear_bus_W; /* + drawn from the discharge bus */
 
-    if (rear_mech_W >= 0.0)
-        rear_bus_W = (paper ? rear_mech_W : phys_machine_drive_W(rear_m, p->rear_torque_Nm, w_r)) /
-                     c->rear_inverter_eta;
-    else if (paper)
+    if (rear_mech_W >= 0.0) {
+        double shaft_W = paper ? rear_mech_W : phys_machine_drive_W(rear_m, p->rear_torque_Nm, w_r);
+
+        /* x / 1 is x, exactly (the paper profile's lossless inverter): no division */
+        rear_bus_W = c->rear_inverter_eta == 1.0 ? shaft_W : shaft_W / c->rear_inverter_eta;
+    } else if (paper)
         rear_bus_W = veh->baseline_eta * veh->eta_c * rear_mech_W; /* baseline regen: negative draw */
     else /* regen through the same charging electronics as the generator's */
         rear_bus_W = -veh->eta_c * minmax_fmax(phys_machine_regen_W(rear_m, -p->rear_torque_Nm, w_r), 0.0);
@@ -480,15 +482,23 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     double brake_front_Nm = gen_T + hyd_front_Nm, brake_rear_Nm = rear_brake;
 
     const double work_key[5] = { brake_front_Nm, brake_rear_Nm, w_f, w_r, dt_s };
-    double work_Wh;
 
-    if (memo_hit(&p->memo_work, work_key, 5)) {
-        work_Wh = p->memo_work.out[0];
+    if (fabs(brake_front_Nm) <= 0x1p-1064 && fabs(brake_rear_Nm) <= 0x1p-1064 && fabs(w_f) <= 256.0 &&
+        fabs(w_r) <= 256.0 && dt_s <= 0x1p-9) {
+        /*
+         * Only the settled subnormal residue of the brakes, the wheels below 256 rad/s: rounding is
+         * monotone, so |T w| <= 2^-1056 each, their sum <= 2^-1055, times dt <= 2^-1064, over 3600
+         * below 2^-1075, half the smallest subnormal: the term rounds to +-0, and adding +-0 leaves
+         * the sum as it is (it starts at +0 and so is never -0). Nothing to add, nothing to compute.
+         */
+    } else if (memo_hit(&p->memo_work, work_key, 5)) {
+        tr->brake_work_Wh += p->memo_work.out[0];
     } else {
-        work_Wh = phys_J_to_Wh((brake_front_Nm * w_f + brake_rear_Nm * w_r) * dt_s);
+        double work_Wh = phys_J_to_Wh((brake_front_Nm * w_f + brake_rear_Nm * w_r) * dt_s);
+
         memo_keep(&p->memo_work, work_key, 5, &work_Wh, 1);
+        tr->brake_work_Wh += work_Wh;
     }
-    tr->brake_work_Wh += work_Wh;
     /* "braking": more than a residue of torque (the hydraulic lag decays towards 0, never to it) */
     if (brake_front_Nm + brake_rear_Nm > PLANT_BRAKING_MIN_Nm && v_new < v) {
         tr->brake_kinetic_Wh +=
