@@ -11,12 +11,15 @@
 # The files go to $SIM_SAME_DIR (default build/sim-same/).
 set -u
 usage() {
-    echo "Usage: $0 BEFORE_ECBS_SIM AFTER_ECBS_SIM [SCENARIO...]" >&2
-    echo "  SCENARIO: a name of tools/scenarios/ without .ini (default: all of them)" >&2
-    exit 2
+    echo "Usage: $0 BEFORE_ECBS_SIM AFTER_ECBS_SIM [SCENARIO...]"
+    echo "  SCENARIO: a name of tools/scenarios/ without .ini (default: all of them)"
+    echo "Exit status: 0 all identical, 1 a file differs, 2 bad usage."
 }
-[[ ${1:-} == -h || ${1:-} == --help ]] && usage
-[[ $# -ge 2 ]] || usage
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+    usage
+    exit 0
+fi
+[[ $# -ge 2 ]] || { usage >&2; exit 2; }
 before=$1 after=$2
 shift 2
 for b in "$before" "$after"; do
