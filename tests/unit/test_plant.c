@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "physics.h"
+#include "nodes/plant/minmax.h"
 #include "nodes/plant/plant.h"
 #include "nodes/plant/plant_cfg.h"
 #include "nodes/plant/recorder.h"
@@ -52,6 +53,83 @@ static void test_tyre_curve(void **state)
     assert_int_equal(s, SURFACE_ICE);
     assert_string_equal(tyre_surface_name(SURFACE_WET), "wet");
     assert_int_not_equal(tyre_surface_from_name("gravel", &s), 0);
+}
+
+/*
+ * Cases: minmax_fmax() and minmax_fmin() return libm's fmax() and fmin()
+ * bit for bit on every pair of the special values: both zeros in both
+ * orders, NaNs of either sign (alone and two), infinities, subnormals and
+ * ordinary numbers. libm is called through a volatile pointer so the
+ * compiler cannot fold it.
+ */
+static void test_minmax_equals_libm(void **state)
+{
+    (void)state;
+    const double v[] = { 0.0, -0.0, 1.0, -1.0, INFINITY, -INFINITY, NAN, -NAN, 1e-310, -1e-310, 5.0, 3.0 };
+    double (*volatile lib_max)(double, double) = fmax, (*volatile lib_min)(double, double) = fmin;
+    const size_t n = sizeof(v) / sizeof(v[0]);
+
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++) {
+            double want_max = lib_max(v[i], v[j]), got_max = minmax_fmax(v[i], v[j]);
+            double want_min = lib_min(v[i], v[j]), got_min = minmax_fmin(v[i], v[j]);
+
+            assert_memory_equal(&want_max, &got_max, sizeof(double));
+            assert_memory_equal(&want_min, &got_min, sizeof(double));
+        }
+    }
+}
+
+/* The linear scan ocv.c's interpolation used before it halved: the reference for the test below. */
+static double interp_scan(const double *x, const double *y, size_t n, double at)
+{
+    if (at <= x[0])
+        return y[0];
+    if (at >= x[n - 1])
+        return y[n - 1];
+    size_t i = 1;
+
+    while (i < n - 1 && at > x[i])
+        i++;
+    return y[i - 1] + (y[i] - y[i - 1]) * (at - x[i - 1]) / (x[i] - x[i - 1]);
+}
+
+/*
+ * Cases: ocv_cell_V() and its inverse ocv_soc_pct() give, bit for bit, what
+ * a linear scan for the segment gives, on a sweep of 200 001 points across
+ * and past each table (every breakpoint and its neighbours one ulp either
+ * side among them) and on NaN.
+ */
+static void test_ocv_segment_search(void **state)
+{
+    (void)state;
+    const ocv_table_t *t = &ocv_nmc_generic;
+
+    for (int i = -50000; i <= 150000; i++) {
+        double soc = i / 1000.0, v = 2.7 + 1.6 * (i + 50000) / 200000.0;
+        double want = interp_scan(t->soc_pct, t->ocv_V, t->n, soc), got = ocv_cell_V(t, soc);
+
+        assert_memory_equal(&want, &got, sizeof(double));
+        want = interp_scan(t->ocv_V, t->soc_pct, t->n, v);
+        got = ocv_soc_pct(t, v);
+        assert_memory_equal(&want, &got, sizeof(double));
+    }
+    for (size_t k = 0; k < t->n; k++) {
+        const double at[] = { nextafter(t->soc_pct[k], -1e9), t->soc_pct[k], nextafter(t->soc_pct[k], 1e9) };
+        const double at_v[] = { nextafter(t->ocv_V[k], -1e9), t->ocv_V[k], nextafter(t->ocv_V[k], 1e9) };
+
+        for (int j = 0; j < 3; j++) {
+            double want = interp_scan(t->soc_pct, t->ocv_V, t->n, at[j]), got = ocv_cell_V(t, at[j]);
+
+            assert_memory_equal(&want, &got, sizeof(double));
+            want = interp_scan(t->ocv_V, t->soc_pct, t->n, at_v[j]);
+            got = ocv_soc_pct(t, at_v[j]);
+            assert_memory_equal(&want, &got, sizeof(double));
+        }
+    }
+    double want = interp_scan(t->soc_pct, t->ocv_V, t->n, NAN), got = ocv_cell_V(t, NAN);
+
+    assert_memory_equal(&want, &got, sizeof(double));
 }
 
 /*
@@ -434,6 +512,64 @@ static void test_rider_urban_cycle(void **state)
 }
 
 /*
+ * Cases: the substep's memos (plant.c) change no bit. Two plants ride the
+ * same 4 urban stops (the hydraulic brake with its 20 ms lag, in the paper
+ * and the physical profile), one of them with every memo forgotten before
+ * each tick: the truth, the state and the outputs are equal byte for byte
+ * after every tick, and the ride did bring the hydraulic force into the
+ * subnormal range, where the memos matter most.
+ */
+static void test_memos_change_nothing(void **state)
+{
+    (void)state;
+    for (int prof = 0; prof < 2; prof++) {
+        plant_cfg_t cfg;
+        plant_t p[2];
+        plant_in_t in[2] = { { 0 }, { 0 } };
+        plant_rider_t hands[2] = { { 0 }, { 0 } };
+        plant_out_t out[2];
+        rider_t r[2];
+
+        plant_default_cfg(&cfg, prof ? PLANT_PROFILE_PHYSICAL : PLANT_PROFILE_PAPER);
+        rider_cfg_t rc = rider_defaults(&cfg);
+
+        rc.kind = RIDER_STOPS;
+        rc.events = 4;
+        bool subnormal = false;
+        long ticks = 0;
+
+        for (int i = 0; i < 2; i++)
+            ride_start(&r[i], &rc, &p[i], &cfg);
+        while (rider_step(&r[0], p[0].v_mps, p[0].x_m, cfg.tick_s, &hands[0]) && ticks < 100000) {
+            assert_true(rider_step(&r[1], p[1].v_mps, p[1].x_m, cfg.tick_s, &hands[1]));
+            memset(&p[1].memo_ff, 0, sizeof(p[1].memo_ff));
+            memset(&p[1].memo_hyd, 0, sizeof(p[1].memo_hyd));
+            memset(p[1].memo_lag, 0, sizeof(p[1].memo_lag));
+            memset(&p[1].memo_gen, 0, sizeof(p[1].memo_gen));
+            memset(p[1].memo_wheel, 0, sizeof(p[1].memo_wheel));
+            memset(&p[1].memo_accel, 0, sizeof(p[1].memo_accel));
+            memset(&p[1].memo_work, 0, sizeof(p[1].memo_work));
+            for (int i = 0; i < 2; i++)
+                ride_tick(&p[i], &rc, &hands[i], &in[i], &out[i]);
+            assert_memory_equal(&p[0].truth, &p[1].truth, sizeof(p[0].truth));
+            assert_memory_equal(&out[0], &out[1], sizeof(out[0]));
+            assert_memory_equal(p[0].pack, p[1].pack, sizeof(p[0].pack));
+            const double a[] = { p[0].v_mps,   p[0].x_m,         p[0].a_mps2,      p[0].omega_f,
+                                 p[0].omega_r, p[0].hyd_force_N, p[0].gen_phase_A, p[0].rear_torque_Nm };
+            const double b[] = { p[1].v_mps,   p[1].x_m,         p[1].a_mps2,      p[1].omega_f,
+                                 p[1].omega_r, p[1].hyd_force_N, p[1].gen_phase_A, p[1].rear_torque_Nm };
+
+            assert_memory_equal(a, b, sizeof(a));
+            if (fpclassify(p[0].hyd_force_N) == FP_SUBNORMAL)
+                subnormal = true;
+            ticks++;
+        }
+        assert_int_equal(r[0].events_done, 4);
+        assert_true(subnormal);
+    }
+}
+
+/*
  * Cases: the recorder takes peaks from the bus values it is given (GEN_Status)
  * and the paper's torque as Kt x peak bus current (0.5 x 52.6 = 26.3 N*m);
  * the SOC gain is regen charge over one pack (0.3 Ah / 30 Ah = 1 %, half of
@@ -534,17 +670,13 @@ static void test_params_build(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_tyre_curve),
-        cmocka_unit_test(test_pack_model),
-        cmocka_unit_test(test_paper_stop_energy),
-        cmocka_unit_test(test_physical_coast_down),
-        cmocka_unit_test(test_contactors),
-        cmocka_unit_test(test_front_wheel_slides_on_ice),
-        cmocka_unit_test(test_rider_single_stop),
-        cmocka_unit_test(test_rider_urban_cycle),
-        cmocka_unit_test(test_recorder_summary_and_trace),
-        cmocka_unit_test(test_params_build),
-        cmocka_unit_test(test_hydraulic_lag_and_fallback),
+        cmocka_unit_test(test_tyre_curve),           cmocka_unit_test(test_minmax_equals_libm),
+        cmocka_unit_test(test_ocv_segment_search),   cmocka_unit_test(test_pack_model),
+        cmocka_unit_test(test_paper_stop_energy),    cmocka_unit_test(test_physical_coast_down),
+        cmocka_unit_test(test_contactors),           cmocka_unit_test(test_front_wheel_slides_on_ice),
+        cmocka_unit_test(test_rider_single_stop),    cmocka_unit_test(test_rider_urban_cycle),
+        cmocka_unit_test(test_memos_change_nothing), cmocka_unit_test(test_recorder_summary_and_trace),
+        cmocka_unit_test(test_params_build),         cmocka_unit_test(test_hydraulic_lag_and_fallback),
     };
 
     return cmocka_run_group_tests_name("plant", tests, NULL, NULL);
