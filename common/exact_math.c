@@ -1,8 +1,8 @@
 /*
- * exact_math.c - libm's round, llround, fmin and fmax, bit for bit. See exact_math.h.
+ * exact_math.c - libm's round and llround, fmin's and fmax's NaN case, bit for bit. See exact_math.h.
  *
- * On arm64 each is one instruction (frinta, fcvtas, fminnm, fmaxnm) and the
- * builtins are exactly that, as in libm there. On x86-64 without SSE4.1 the
+ * On arm64 each is one instruction (frinta, fcvtas) and the builtins are
+ * exactly that, as in libm there. On x86-64 without SSE4.1 the
  * compiler would call libm for them, so they are written out here, NaN,
  * signed-zero and halfway cases as glibc's.
  */
@@ -22,16 +22,6 @@ double ecbs_round(double x)
 long long ecbs_llround(double x)
 {
     return __builtin_llround(x);
-}
-
-double ecbs_fmin(double x, double y)
-{
-    return __builtin_fmin(x, y);
-}
-
-double ecbs_fmax(double x, double y)
-{
-    return __builtin_fmax(x, y);
 }
 
 #else
@@ -68,33 +58,12 @@ static int is_signaling_nan(double x)
            !(b & 0x0008000000000000u);
 }
 
-/* The unordered cases of fmin and fmax: the other operand when exactly one
- * is a quiet NaN; x + y (a quiet NaN) when both are NaNs or one signals. */
-static double min_max_nan(double x, double y)
+double ecbs_min_max_nan(double x, double y)
 {
     const int x_nan = x != x, y_nan = y != y;
     if ((x_nan && y_nan) || is_signaling_nan(x) || is_signaling_nan(y))
         return x + y;
     return x_nan ? y : x;
-}
-
-/* Equal operands (+0 and -0 among them) give the second one, as minsd does. */
-double ecbs_fmin(double x, double y)
-{
-    if (x < y)
-        return x;
-    if (x >= y)
-        return y;
-    return min_max_nan(x, y);
-}
-
-double ecbs_fmax(double x, double y)
-{
-    if (x > y)
-        return x;
-    if (x <= y)
-        return y;
-    return min_max_nan(x, y);
 }
 
 #endif

@@ -11,8 +11,10 @@
  * sqrt is one IEEE-exact instruction (sqrtsd, fsqrt); __builtin_sqrt emits it
  * alone only when errno need not be set for a negative input, which is why
  * every object is compiled with -fno-math-errno (the top-level Makefile). The
- * others are in exact_math.c, out of line: the generated codec rounds in each
- * of its encoders, and one copy is smaller than one inlined into each. */
+ * rounding is in exact_math.c, out of line: the generated codec rounds in
+ * each of its encoders, and one copy is smaller than one inlined into each.
+ * fmin and fmax are inline (the plant's substep takes a dozen of them), with
+ * only their NaN case out of line. */
 #ifndef ECBS_EXACT_MATH_H
 #define ECBS_EXACT_MATH_H
 
@@ -29,9 +31,42 @@ double ecbs_round(double x);
  * infinities, |x| >= 2^63) on x86-64, saturated on arm64: what libm returns. */
 long long ecbs_llround(double x);
 
+/* The unordered case of fmin and fmax on x86-64: the other operand when
+ * exactly one is a quiet NaN; x + y (a quiet NaN) when both are NaNs or one
+ * signals. */
+double ecbs_min_max_nan(double x, double y);
+
 /* The smaller / larger; the other operand when one is a quiet NaN; for equal
- * operands (+0 and -0 among them) what libm returns on the target. */
-double ecbs_fmin(double x, double y);
-double ecbs_fmax(double x, double y);
+ * operands (+0 and -0 among them) what libm returns on the target: on arm64
+ * one instruction (fminnm, fmaxnm) as in libm; on x86-64 the second operand,
+ * as glibc's minsd / maxsd. */
+static inline double ecbs_fmin(double x, double y)
+{
+#if defined(__aarch64__)
+    return __builtin_fmin(x, y);
+#else
+    if (x < y)
+        return x;
+    /* Not always true: both comparisons are false when one is a NaN. */
+    // cppcheck-suppress knownConditionTrueFalse
+    if (x >= y)
+        return y;
+    return ecbs_min_max_nan(x, y);
+#endif
+}
+
+static inline double ecbs_fmax(double x, double y)
+{
+#if defined(__aarch64__)
+    return __builtin_fmax(x, y);
+#else
+    if (x > y)
+        return x;
+    // cppcheck-suppress knownConditionTrueFalse
+    if (x <= y)
+        return y;
+    return ecbs_min_max_nan(x, y);
+#endif
+}
 
 #endif

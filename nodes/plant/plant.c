@@ -10,7 +10,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "minmax.h"
+#include "exact_math.h"
 #include "physics.h"
 
 #define PLANT_TWO_PI 6.283185307179586
@@ -208,11 +208,11 @@ static double wheel_force(plant_t *p, double *omega, bool *sliding, plant_memo_t
         *omega = 0.0;
         *sliding = false;
         *slip_out = 0.0;
-        return f_demand > 0.0 ? minmax_fmin(f_demand, f_cap) : 0.0;
+        return f_demand > 0.0 ? ecbs_fmin(f_demand, f_cap) : 0.0;
     }
     if (f_demand >= 0.0) {
         /* Traction: the rear controller's traction control keeps the force under the limit. */
-        double f = minmax_fmin(f_demand, f_cap);
+        double f = ecbs_fmin(f_demand, f_cap);
         double k = p->cfg.tyre_slip ? slip_for_force(p, &memo[1], f, fz_N) : 0.0;
 
         *sliding = false;
@@ -273,10 +273,10 @@ static void tick_demand(const plant_t *p, const plant_in_t *in, const plant_ride
                             ? in->hyd_force_req_N
                             : lever_pct / 100.0 * c->hyd_lever_full_N;
 
-    d->hyd_target_N = minmax_fmax(hyd_target, 0.0);
+    d->hyd_target_N = ecbs_fmax(hyd_target, 0.0);
     /* Front generator: the power stage follows the setpoint while there is a pack to charge. */
     d->gen_set_A = (in->gen_cmd_status == RX_OK && in->gen_enable)
-                       ? minmax_fmax(in->gen_phase_current_setpoint_A, 0.0)
+                       ? ecbs_fmax(in->gen_phase_current_setpoint_A, 0.0)
                        : 0.0;
     /* Rear motor: throttle demand under the EBC's limit; no valid limit, no torque. */
     d->rear = REAR_OFF;
@@ -284,12 +284,12 @@ static void tick_demand(const plant_t *p, const plant_in_t *in, const plant_ride
     if (in->rear_status == RX_OK) {
         if (in->rear_mode == ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_REGEN) {
             d->rear = REAR_REGEN;
-            d->rear_Nm = -minmax_fmax(in->rear_regen_torque_req_Nm, 0.0);
+            d->rear_Nm = -ecbs_fmax(in->rear_regen_torque_req_Nm, 0.0);
         } else if (in->rear_mode != ECBS_EBC_REAR_MOTOR_LIMIT_REAR_MODE_CUTOFF) {
             double t = clampd(rider->throttle_pct, 0.0, 100.0) / 100.0 * c->rear_torque_max_Nm;
 
             d->rear = REAR_DRIVE;
-            d->rear_Nm = minmax_fmin(t, minmax_fmax(in->rear_torque_limit_Nm, 0.0));
+            d->rear_Nm = ecbs_fmin(t, ecbs_fmax(in->rear_torque_limit_Nm, 0.0));
         }
     }
 }
@@ -356,7 +356,7 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     if (dem->rear != REAR_OFF && dsg >= 0) {
         rear_target = dem->rear_Nm;
         if (dem->rear == REAR_DRIVE && p->omega_r > 0.0)
-            rear_target = minmax_fmin(rear_target, c->rear_power_max_W / p->omega_r);
+            rear_target = ecbs_fmin(rear_target, c->rear_power_max_W / p->omega_r);
     }
     if (p->omega_r <= 0.0 && rear_target < 0.0)
         rear_target = 0.0;
@@ -368,8 +368,8 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     bool front_was_sliding = p->front_sliding, rear_was_sliding = p->rear_sliding;
     double fx_f = wheel_force(p, &p->omega_f, &p->front_sliding, p->memo_wheel[0], ff * w_N, 0.0,
                               gen_T + hyd_front_Nm, dt_s, &slip_f);
-    double rear_drive = minmax_fmax(p->rear_torque_Nm, 0.0),
-           rear_brake = hyd_rear_Nm + minmax_fmax(-p->rear_torque_Nm, 0.0);
+    double rear_drive = ecbs_fmax(p->rear_torque_Nm, 0.0),
+           rear_brake = hyd_rear_Nm + ecbs_fmax(-p->rear_torque_Nm, 0.0);
     double fx_r = wheel_force(p, &p->omega_r, &p->rear_sliding, p->memo_wheel[1], (1.0 - ff) * w_N,
                               rear_drive, rear_brake, dt_s, &slip_r);
 
@@ -423,7 +423,7 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     /* paper: constant eta_g; physical: copper, iron and friction losses of the machine */
     double gen_elec_W = paper ? veh->eta_g * gen_mech_W : phys_machine_regen_W(gen_m, gen_T, w_f);
     double gen_bus_W =
-        minmax_fmax(veh->eta_c * gen_elec_W, 0.0); /* after the voltage regulator (charging path) */
+        ecbs_fmax(veh->eta_c * gen_elec_W, 0.0); /* after the voltage regulator (charging path) */
     double rear_mech_W = p->rear_torque_Nm * w_r;
     double rear_bus_W; /* + drawn from the discharge bus */
 
@@ -435,7 +435,7 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     } else if (paper)
         rear_bus_W = veh->baseline_eta * veh->eta_c * rear_mech_W; /* baseline regen: negative draw */
     else /* regen through the same charging electronics as the generator's */
-        rear_bus_W = -veh->eta_c * minmax_fmax(phys_machine_regen_W(rear_m, -p->rear_torque_Nm, w_r), 0.0);
+        rear_bus_W = -veh->eta_c * ecbs_fmax(phys_machine_regen_W(rear_m, -p->rear_torque_Nm, w_r), 0.0);
 
     double solar_W = (chg >= 0) ? c->solar_power_W : 0.0;
     double i_pack[2] = { 0.0, 0.0 };
@@ -478,7 +478,7 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     tr->rear_torque_Nm = p->rear_torque_Nm;
     tr->front_slip = slip_f;
     tr->rear_slip = slip_r;
-    tr->rear_regen_torque_Nm = minmax_fmax(-p->rear_torque_Nm, 0.0);
+    tr->rear_regen_torque_Nm = ecbs_fmax(-p->rear_torque_Nm, 0.0);
     double brake_front_Nm = gen_T + hyd_front_Nm, brake_rear_Nm = rear_brake;
 
     const double work_key[5] = { brake_front_Nm, brake_rear_Nm, w_f, w_r, dt_s };
@@ -503,8 +503,8 @@ static void substep(plant_t *p, const plant_in_t *in, const tick_demand_t *dem, 
     if (brake_front_Nm + brake_rear_Nm > PLANT_BRAKING_MIN_Nm && v_new < v) {
         tr->brake_kinetic_Wh +=
             phys_J_to_Wh(phys_kinetic_energy_J(veh->mass_kg, v) - phys_kinetic_energy_J(veh->mass_kg, v_new));
-        tr->front_brake_Ns += minmax_fmax(-fx_f, 0.0) * dt_s;
-        tr->rear_brake_Ns += minmax_fmax(-fx_r, 0.0) * dt_s;
+        tr->front_brake_Ns += ecbs_fmax(-fx_f, 0.0) * dt_s;
+        tr->rear_brake_Ns += ecbs_fmax(-fx_r, 0.0) * dt_s;
     }
     tr->regen_energy_Wh += phys_J_to_Wh(gen_bus_W * dt_s);
     tr->regen_charge_Ah += gen_bus_A * dt_s / 3600.0;

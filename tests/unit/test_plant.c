@@ -16,7 +16,6 @@
 #include <cmocka.h>
 
 #include "physics.h"
-#include "nodes/plant/minmax.h"
 #include "nodes/plant/plant.h"
 #include "nodes/plant/plant_cfg.h"
 #include "nodes/plant/recorder.h"
@@ -53,31 +52,6 @@ static void test_tyre_curve(void **state)
     assert_int_equal(s, SURFACE_ICE);
     assert_string_equal(tyre_surface_name(SURFACE_WET), "wet");
     assert_int_not_equal(tyre_surface_from_name("gravel", &s), 0);
-}
-
-/*
- * Cases: minmax_fmax() and minmax_fmin() return libm's fmax() and fmin()
- * bit for bit on every pair of the special values: both zeros in both
- * orders, NaNs of either sign (alone and two), infinities, subnormals and
- * ordinary numbers. libm is called through a volatile pointer so the
- * compiler cannot fold it.
- */
-static void test_minmax_equals_libm(void **state)
-{
-    (void)state;
-    const double v[] = { 0.0, -0.0, 1.0, -1.0, INFINITY, -INFINITY, NAN, -NAN, 1e-310, -1e-310, 5.0, 3.0 };
-    double (*volatile lib_max)(double, double) = fmax, (*volatile lib_min)(double, double) = fmin;
-    const size_t n = sizeof(v) / sizeof(v[0]);
-
-    for (size_t i = 0; i < n; i++) {
-        for (size_t j = 0; j < n; j++) {
-            double want_max = lib_max(v[i], v[j]), got_max = minmax_fmax(v[i], v[j]);
-            double want_min = lib_min(v[i], v[j]), got_min = minmax_fmin(v[i], v[j]);
-
-            assert_memory_equal(&want_max, &got_max, sizeof(double));
-            assert_memory_equal(&want_min, &got_min, sizeof(double));
-        }
-    }
 }
 
 /* The linear scan ocv.c's interpolation used before it halved: the reference for the test below. */
@@ -670,7 +644,7 @@ static void test_params_build(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_tyre_curve),           cmocka_unit_test(test_minmax_equals_libm),
+        cmocka_unit_test(test_tyre_curve),
         cmocka_unit_test(test_ocv_segment_search),   cmocka_unit_test(test_pack_model),
         cmocka_unit_test(test_paper_stop_energy),    cmocka_unit_test(test_physical_coast_down),
         cmocka_unit_test(test_contactors),           cmocka_unit_test(test_front_wheel_slides_on_ice),
