@@ -2,7 +2,7 @@
 # check_startup_order.sh - the suite starts in real time without a fault
 # whatever the order its four programs start in, as long as they all start
 # within the nodes' start-up grace (startup_grace_ms of [ebc], [generator] and
-# [bms], 1000 ms by default from each node's first step: an input never
+# [bms], 2000 ms by default from each node's first step: an input never
 # received yet is not a fault before it; common/startup_grace.h).
 #
 # For a few orders of ecbs-ebc, ecbs-gen, ecbs-bms and ecbs-plant (the
@@ -21,24 +21,20 @@
 # failure says when it did not, and which sender was silent longest once all
 # four were up (a fault after start-up that the grace cannot explain: load).
 #
-# Not a test_*.sh of `make test` yet: with the start-up grace in all three
-# nodes no run fails at start-up any more, but under the shared host's load
-# (User-Mode Linux at load 8) every run still has input timeouts after
-# start-up, senders silent 40 to 100 ms (docs/REALTIME.md, "Start-up in any
-# order"). Run it by hand:
+# Not a test_*.sh of `make test`: a fault here can be the host's load (under
+# User-Mode Linux at load 6 to 9 senders went silent 40 to 200 ms after
+# start-up, docs/REALTIME.md, "Start-up in any order"), so it is a benchmark:
+# the bench-startup step of `make bench` runs it at the targets' condition
+# and counts the orders that started clean (tools/bench_suite/bench_startup.sh,
+# from the line "start orders: N tried, M started clean"). By hand:
 #   vcan_scripts/vcan-run.sh tests/integration/check_startup_order.sh
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root" || exit 2
 . "$root/tests/integration/lib.sh"
-IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
-BIN=${ECBS_BIN:-build/bin}
-DEC=${ECBS_DECODE:-$BIN/ecbs-decode}
-need_built "$BIN/ecbs-ebc" "$BIN/ecbs-gen" "$BIN/ecbs-bms" "$BIN/ecbs-plant" "$DEC"
+DEC=${ECBS_DECODE:-${ECBS_BIN:-build/bin}/ecbs-decode}
+rt_setup "$DEC"
 need_tools candump
-tmp_setup
-FAIL_TAIL_FILES=('*.log')
-cfg=tools/scenarios/stop20.ini
 GAP_us=200000
 # The smallest grace of the three nodes, from their own --dump-config (what they run with).
 grace_ms=$(for n in ebc gen bms; do "$BIN/ecbs-$n" --config "$cfg" --dump-config; done |
@@ -79,23 +75,6 @@ longest_silence() {
         }'
 }
 
-# start NAME RUN: start one program of run RUN in the background (its pid in pids, the plant's in plant_pid)
-start() {
-    local d=$tmp/$2
-    case $1 in
-    ebc) "$BIN/ecbs-ebc" --config "$cfg" -i "$IF" >"$d/ebc.log" 2>&1 & ;;
-    gen) "$BIN/ecbs-gen" --config "$cfg" -i "$IF" >"$d/gen.log" 2>&1 & ;;
-    bms) "$BIN/ecbs-bms" --config "$cfg" -i "$IF" --state-file "$d/bms.state" >"$d/bms.log" 2>&1 & ;;
-    plant)
-        "$BIN/ecbs-plant" --config "$cfg" -i "$IF" -q -t "$d/rt.csv" -j "$d/rt.json" -m realtime-vcan \
-            >"$d/plant.log" 2>&1 &
-        plant_pid=$!
-        return
-        ;;
-    esac
-    pids+=($!)
-}
-
 # field FILE SED: the last number the sed expression prints from FILE (empty if none)
 field() { sed -n "$2" "$1" | tail -n1; }
 
@@ -108,7 +87,7 @@ check() {
     return 1
 }
 
-runs=0
+runs=0 clean=0
 for order in "plant ebc gen bms" "ebc gen bms plant" "bms plant gen ebc" "gen ebc plant bms"; do
     run=run$((runs += 1))
     mkdir -p "$tmp/$run"
@@ -123,13 +102,10 @@ for order in "plant ebc gen bms" "ebc gen bms plant" "bms plant gen ebc" "gen eb
         wait_us=$((t0 + k * GAP_us - $(now_us)))
         ((wait_us > 0)) && sleep "$(printf '%d.%06d' $((wait_us / 1000000)) $((wait_us % 1000000)))"
         k=$((k + 1))
-        start "$p" "$run"
+        rt_start "$p" "$tmp/$run"
     done
     launch_ms=$((($(now_us) - t0) / 1000))
-    wait "$plant_pid" || die "$run ($order): ecbs-plant exited with status $?"
-    for p in "${pids[@]}"; do kill -TERM "$p"; done
-    for p in "${pids[@]}"; do wait "$p" || die "$run ($order): a daemon exited with status $? after SIGTERM"; done
-    pids=()
+    rt_finish "$run ($order)"
     kill -TERM "$dump_pid"
     wait "$dump_pid" 2>/dev/null
     read -r spread_ms first_up last_up <<<"$(bus_up_spread "$tmp/$run/bus.dump")"
@@ -154,6 +130,7 @@ for order in "plant ebc gen bms" "ebc gen bms plant" "bms plant gen ebc" "gen eb
     check "$([[ $bms_faults == 0 ]] && echo 1 || echo 0)" \
         "$run ($order): the BMS logged '${bms_faults:-?}' fault events (none expected)" || ok=0
     if ((ok)); then
+        clean=$((clean + 1))
         echo "ok: $run: started $order, $((GAP_us / 1000)) ms apart, $up: $rows trace rows, none with a fault; EBC, GEN, BMS no faults"
     else
         over=$(awk -v s="$spread_ms" -v g="$grace_ms" 'BEGIN { print (s >= g ? "more than" : "within") }')
@@ -162,5 +139,7 @@ for order in "plant ebc gen bms" "ebc gen bms plant" "bms plant gen ebc" "gen eb
             "once all were up, $quiet_name silent $quiet_ms ms at $quiet_at s"
     fi
 done
+# the line tools/bench_suite/bench_startup.sh reads
+echo "start orders: $runs tried, $clean started clean"
 ((failed == 0)) || die "real-time start-up: $failed failed checks over $runs start orders"
 echo "PASS: real-time start-up: $runs start orders within the start-up grace, no fault"

@@ -126,6 +126,48 @@ candump_done() {
     [[ $(wc -l <"$2") -ge $3 ]]
 }
 
+# ---- the suite in real time (test_realtime_loop.sh, check_startup_order.sh) -------
+
+# rt_setup PROGRAM...: the preamble of a test that runs the four programs in real time on stop20:
+# IF (the runner's interface), BIN, cfg; the four programs and each PROGRAM (a path) built;
+# $tmp; their logs (*.log) shown on failure
+rt_setup() {
+    IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
+    BIN=${ECBS_BIN:-build/bin}
+    cfg=tools/scenarios/stop20.ini
+    need_built "$BIN/ecbs-ebc" "$BIN/ecbs-gen" "$BIN/ecbs-bms" "$BIN/ecbs-plant" "$@"
+    tmp_setup
+    FAIL_TAIL_FILES=('*.log')
+}
+
+# rt_start NAME DIR: start ecbs-NAME (ebc, gen, bms or plant) in real time on $cfg in the
+# background, its log DIR/NAME.log (the BMS's state DIR/bms.state, the plant's trace DIR/rt.csv and
+# summary DIR/rt.json); the daemon's pid goes to pids, the plant's to plant_pid
+rt_start() {
+    case $1 in
+    ebc | gen) "$BIN/ecbs-$1" --config "$cfg" -i "$IF" >"$2/$1.log" 2>&1 & ;;
+    bms) "$BIN/ecbs-bms" --config "$cfg" -i "$IF" --state-file "$2/bms.state" >"$2/bms.log" 2>&1 & ;;
+    plant)
+        "$BIN/ecbs-plant" --config "$cfg" -i "$IF" -q -t "$2/rt.csv" -j "$2/rt.json" -m realtime-vcan \
+            >"$2/plant.log" 2>&1 &
+        plant_pid=$!
+        return 0
+        ;;
+    *) die "rt_start: '$1' is none of ebc, gen, bms, plant" ;;
+    esac
+    pids+=($!)
+}
+
+# rt_finish WHAT: wait for the plant started by rt_start, then stop the daemons in pids
+# (SIGTERM) and wait for them; die, naming WHAT (the run), if one of them exits with an error
+rt_finish() {
+    local p
+    wait "$plant_pid" || die "$1: ecbs-plant in real time exited with status $?"
+    for p in "${pids[@]}"; do kill -TERM "$p"; done
+    for p in "${pids[@]}"; do wait "$p" || die "$1: a daemon exited with status $? after SIGTERM"; done
+    pids=()
+}
+
 # ---- E2E frames (docs/E2E.md) --------------------------------------------------
 # CRC-8/SAE-J1850: poly 0x1D, init 0xFF, xorout 0xFF, MSB first, no reflection.
 

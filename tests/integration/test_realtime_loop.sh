@@ -18,26 +18,13 @@ set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$root" || exit 2
 . "$root/tests/integration/lib.sh"
-IF=${ECBS_CANIF:?run me through vcan_scripts/vcan-run.sh}
-BIN=${ECBS_BIN:-build/bin}
-need_built "$BIN/ecbs-ebc" "$BIN/ecbs-gen" "$BIN/ecbs-bms" "$BIN/ecbs-plant"
-tmp_setup
-FAIL_TAIL_FILES=('*.log')
-cfg=tools/scenarios/stop20.ini
+rt_setup
 
 before=$(can_receivers "$IF")
-"$BIN/ecbs-ebc" --config "$cfg" -i "$IF" >"$tmp/ebc.log" 2>&1 &
-pids+=($!)
-"$BIN/ecbs-gen" --config "$cfg" -i "$IF" >"$tmp/gen.log" 2>&1 &
-pids+=($!)
-"$BIN/ecbs-bms" --config "$cfg" -i "$IF" --state-file "$tmp/bms.state" >"$tmp/bms.log" 2>&1 &
-pids+=($!)
+for n in ebc gen bms; do rt_start $n "$tmp"; done
 wait_receiver "$IF" $((before + 10)) 5 || die "the three daemons did not bind their sockets within 5 s"
-"$BIN/ecbs-plant" --config "$cfg" -i "$IF" -q -t "$tmp/rt.csv" -j "$tmp/rt.json" -m realtime-vcan \
-    >"$tmp/plant.log" 2>&1 || die "ecbs-plant in real time exited with status $?"
-for p in "${pids[@]}"; do kill -TERM "$p"; done
-for p in "${pids[@]}"; do wait "$p" || die "a daemon exited with status $? after SIGTERM"; done
-pids=()
+rt_start plant "$tmp"
+rt_finish "stop20 in real time"
 
 # count NODE WHAT: the number before WHAT in NODE's "real time:" line (-1 and a message if none)
 count() {
