@@ -34,6 +34,10 @@
 #                           events=90 gives the 10-minute run
 #   ECBS_BENCH_RT_LOAD      none, or build: a `nice -n 19 make -j1` of this tree looping
 #                           on the host during the vcan run [none]
+#   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the EBC and the minimal node's echo at SCHED_FIFO
+#                           with this priority (chrt -f N, both alike; without the
+#                           mlockall of [daemon] realtime_priority, which would count in
+#                           the EBC's VmHWM): the same scheduling class for both [0]
 #   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
 #                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
 #   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [3]
@@ -47,6 +51,7 @@ OUT=${ECBS_BENCH_OUT:-build/bench}
 RT_CONFIG=${ECBS_BENCH_RT_CONFIG:-tools/scenarios/urban-physical.ini}
 RT_SET=${ECBS_BENCH_RT_SET-events=4 v0_kmh=20 spacing_m=20 dwell_s=0.5}
 RT_LOAD=${ECBS_BENCH_RT_LOAD:-none}
+RT_PRIORITY=${ECBS_BENCH_RT_PRIORITY:-0}
 RT_SECURITY=${ECBS_BENCH_RT_SECURITY:-off}
 SIM_RUNS=${ECBS_BENCH_SIM_RUNS:-3}
 SIM_CONFIG=${ECBS_BENCH_SIM_CONFIG:-tools/scenarios/urban.ini}
@@ -84,11 +89,17 @@ vcan_part() {
         sec=(--set bus.security=secoc --set bus.key_id=1 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
     fi
 
+    # the lever path and the minimal node in the same scheduling class (docs/BENCH.md, "The lever path")
+    local prio=()
+    if ((RT_PRIORITY > 0)); then
+        command -v chrt >/dev/null || fail "ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY: no chrt (util-linux)"
+        prio=(chrt -f "$RT_PRIORITY")
+    fi
     candump -L "$IF" >"$tmp/bus.log" 2>"$dir/logs/candump.err" &
     bg_pid[candump]=$!
-    "$BIN/ecbs-bustest" echo -i "$IF" -n 0 --id "$PING_ID" --timeout-ms 60000 -q >"$dir/logs/echo.log" 2>&1 &
+    "${prio[@]}" "$BIN/ecbs-bustest" echo -i "$IF" -n 0 --id "$PING_ID" --timeout-ms 60000 -q >"$dir/logs/echo.log" 2>&1 &
     bg_pid[echo]=$!
-    "$BIN/ecbs-ebc" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
+    "${prio[@]}" "$BIN/ecbs-ebc" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
     bg_pid[ebc]=$!
     "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
     bg_pid[gen]=$!
@@ -150,7 +161,8 @@ for p in ecbs-sim ecbs-plant ecbs-ebc ecbs-gen ecbs-bms ecbs-bustest ecbs-decode
     [[ -x $BIN/$p ]] || fail "$BIN/$p not built (run: make all)"
 done
 command -v candump >/dev/null || fail "candump not installed (can-utils: vcan_scripts/setup.sh)"
-[[ $RT_LOAD == none || $RT_LOAD == build ]] || fail "ECBS_BENCH_RT_LOAD='$RT_LOAD': none or build"
+load_check "$RT_LOAD"
+[[ $RT_PRIORITY =~ ^([0-9]|[1-9][0-9])$ ]] || fail "ECBS_BENCH_RT_PRIORITY='$RT_PRIORITY': 0 (off) or 1..99"
 [[ $RT_SECURITY == off || $RT_SECURITY == secoc ]] || fail "ECBS_BENCH_RT_SECURITY='$RT_SECURITY': off or secoc"
 [[ $SIM_RUNS =~ ^[1-9][0-9]*$ ]] || fail "ECBS_BENCH_SIM_RUNS='$SIM_RUNS' is not a positive count"
 mkdir -p "$OUT" || fail "cannot make $OUT"
@@ -181,27 +193,12 @@ sim_speed() { # sim_speed TRACE(yes|no): the median simulated s per wall s
 sim_x_trace=$(sim_speed yes)
 sim_x_notrace=$(sim_speed no)
 
-load_pid=
-if [[ $RT_LOAD == build ]]; then
-    say "load: nice -n 19 make -j1 of this tree, looping"
-    (
-        while :; do
-            nice -n 19 make -s -j1 BUILD="$work/load-build" all >/dev/null 2>&1
-            rm -rf "$work/load-build"
-        done
-    ) &
-    load_pid=$!
-fi
+load_begin "$RT_LOAD" "$work/load-build"
 say "on vcan: real time $(basename "$RT_CONFIG") ${RT_SET:+(--set $RT_SET)}, $duration s, candump open, minimal node at 100 Hz"
-ECBS_BENCH_RT_SECURITY=$RT_SECURITY ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
+ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY ECBS_BENCH_RT_SECURITY=$RT_SECURITY ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
     vcan_scripts/vcan-run.sh -- tools/bench_suite/bench_realtime.sh --vcan "$work" 2> >(tee "$work/vcan-run.err" >&2)
 rc=$?
-if [[ -n $load_pid ]]; then
-    kill -- -"$load_pid" 2>/dev/null || kill "$load_pid" 2>/dev/null
-    pkill -P "$load_pid" 2>/dev/null
-    wait "$load_pid" 2>/dev/null
-    rm -rf "$work/load-build"
-fi
+load_end
 sleep 0.1
 [[ $rc -eq 0 && -r $work/procs.txt && -r $work/bus.log ]] || fail "the vcan run exited with status $rc"
 vcan_way=$(sed -n 's/^vcan-run: \(native\|user-mode-linux [^ ]*\) .*/\1/p' "$work/vcan-run.err" | head -n1)
@@ -265,8 +262,8 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
 {
     printf '{\n  "host": "%s", "nproc": %s, "loadavg_start": "%s", "loadavg_end": "%s", "vcan": "%s",\n' \
         "$(uname -n)" "$(nproc)" "$load_start" "$load_end" "${vcan_way:-unknown}"
-    printf '  "scenario": "%s", "set": "%s", "simulated_s": %s, "load": "%s", "security": "%s", "candump": true,\n' \
-        "$RT_CONFIG" "$RT_SET" "$duration" "$RT_LOAD" "$RT_SECURITY"
+    printf '  "scenario": "%s", "set": "%s", "simulated_s": %s, "load": "%s", "security": "%s", "candump": true, "fifo_priority": %s,\n' \
+        "$RT_CONFIG" "$RT_SET" "$duration" "$RT_LOAD" "$RT_SECURITY" "$RT_PRIORITY"
     printf '  "processes": {\n'
     sep=
     for n in echo ebc gen bms plant; do
@@ -298,7 +295,7 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
 } >"$OUT/realtime.json" || fail "cannot write $OUT/realtime.json"
 
 echo
-echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; security: $RT_SECURITY; candump open)"
+echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; security: $RT_SECURITY; EBC and minimal node at FIFO priority: $RT_PRIORITY (0 = off); candump open)"
 echo "  $(basename "$RT_CONFIG") ${RT_SET}: $duration s simulated"
 row process wakeups/s "vs min" "VmHWM kB" steps overruns "calls/st" "frm out/st"
 for n in echo ebc gen bms plant; do

@@ -25,3 +25,28 @@ bench-realtime: $(SUITE_BENCH_PROGS) $(BIN)/ecbs-decode $(BENCHES) | bench-suite
 	@ECBS_BIN=$(BIN) ECBS_BENCH_OUT=$(BUILD)/bench tools/bench_suite/bench_realtime.sh
 
 bench: bench-realtime
+
+# The start-up order part (docs/BENCH.md, "Start-up in any order"): the four
+# programs started in four orders in real time, candump open, counted as
+# orders started clean; $(BUILD)/bench/startup.json. After the real-time parts,
+# so the vcan runs do not overlap.
+.PHONY: bench-startup
+bench-startup: $(SUITE_BENCH_PROGS) $(BIN)/ecbs-decode $(BENCHES) | bench-realtime bench-secoc-realtime
+	@echo "== tools/bench_suite/bench_startup.sh"
+	@ECBS_BIN=$(BIN) ECBS_BENCH_OUT=$(BUILD)/bench tools/bench_suite/bench_startup.sh
+
+bench: bench-startup
+
+# The targets' condition in one command (docs/BENCH.md, "Re-measuring at the
+# targets' condition"): the 10-minute real-time run (the EBC and the minimal
+# node at SCHED_FIFO BENCH_RT_PRIORITY, 0 for off) and the start-up orders,
+# each with a niced build of the tree looping beside it. About 25 minutes.
+BENCH_RT_PRIORITY ?= 50
+.PHONY: bench-rt-targets
+bench-rt-targets: $(SUITE_BENCH_PROGS) $(BIN)/ecbs-decode
+	@echo "== tools/bench_suite/bench_realtime.sh (10 minutes, niced build beside it)"
+	@ECBS_BIN=$(BIN) ECBS_BENCH_OUT=$(BUILD)/bench ECBS_BENCH_RT_LOAD=build \
+	    ECBS_BENCH_RT_PRIORITY=$(BENCH_RT_PRIORITY) ECBS_BENCH_RT_SET="events=90 v0_kmh=20 spacing_m=20 dwell_s=0.5" \
+	    tools/bench_suite/bench_realtime.sh
+	@echo "== tools/bench_suite/bench_startup.sh (niced build beside it)"
+	@ECBS_BIN=$(BIN) ECBS_BENCH_OUT=$(BUILD)/bench ECBS_BENCH_RT_LOAD=build tools/bench_suite/bench_startup.sh
