@@ -59,30 +59,30 @@ dispatch() {
 
 # The extra load of the targets' condition (ECBS_BENCH_RT_LOAD=build): a `nice -n 19 make -j1` of
 # this tree, into its own build directory, looping on the host while a vcan run measures.
-# load_check VALUE: fail unless none or build. load_begin VALUE DIR: start it (build) in DIR, or
-# nothing (none). load_end: stop it, wait for it, remove its directory.
-load_check() {
+# extra_load_check VALUE: fail unless none or build. extra_load_start VALUE DIR: start it (build) in DIR, or
+# nothing (none). extra_load_stop: stop it, wait for it, remove its directory.
+extra_load_check() {
     [[ $1 == none || $1 == build ]] || fail "ECBS_BENCH_RT_LOAD='$1': none or build"
 }
-load_pid=''
-load_dir=''
-load_begin() {
+extra_load_pid=''
+extra_load_dir=''
+extra_load_start() {
     [[ $1 == build ]] || return 0
-    load_dir=$2
+    extra_load_dir=$2
     say "load: nice -n 19 make -j1 of this tree, looping"
     (
         while :; do
-            nice -n 19 make -s -j1 BUILD="$load_dir" all >/dev/null 2>&1
-            rm -rf "$load_dir"
+            nice -n 19 make -s -j1 BUILD="$extra_load_dir" all >/dev/null 2>&1
+            rm -rf "$extra_load_dir"
         done
     ) &
-    load_pid=$!
+    extra_load_pid=$!
 }
-load_end() {
-    [[ -n $load_pid ]] || return 0
-    kill -- -"$load_pid" 2>/dev/null || kill "$load_pid" 2>/dev/null
-    pkill -P "$load_pid" 2>/dev/null
-    wait "$load_pid" 2>/dev/null
-    rm -rf "$load_dir"
-    load_pid=
+extra_load_stop() {
+    [[ -n $extra_load_pid ]] || return 0
+    kill -- -"$extra_load_pid" 2>/dev/null || kill "$extra_load_pid" 2>/dev/null
+    pkill -P "$extra_load_pid" 2>/dev/null
+    wait "$extra_load_pid" 2>/dev/null
+    rm -rf "$extra_load_dir"
+    extra_load_pid=
 }

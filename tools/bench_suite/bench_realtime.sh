@@ -161,7 +161,7 @@ for p in ecbs-sim ecbs-plant ecbs-ebc ecbs-gen ecbs-bms ecbs-bustest ecbs-decode
     [[ -x $BIN/$p ]] || fail "$BIN/$p not built (run: make all)"
 done
 command -v candump >/dev/null || fail "candump not installed (can-utils: vcan_scripts/setup.sh)"
-load_check "$RT_LOAD"
+extra_load_check "$RT_LOAD"
 [[ $RT_PRIORITY =~ ^([0-9]|[1-9][0-9])$ ]] || fail "ECBS_BENCH_RT_PRIORITY='$RT_PRIORITY': 0 (off) or 1..99"
 [[ $RT_SECURITY == off || $RT_SECURITY == secoc ]] || fail "ECBS_BENCH_RT_SECURITY='$RT_SECURITY': off or secoc"
 [[ $SIM_RUNS =~ ^[1-9][0-9]*$ ]] || fail "ECBS_BENCH_SIM_RUNS='$SIM_RUNS' is not a positive count"
@@ -193,12 +193,12 @@ sim_speed() { # sim_speed TRACE(yes|no): the median simulated s per wall s
 sim_x_trace=$(sim_speed yes)
 sim_x_notrace=$(sim_speed no)
 
-load_begin "$RT_LOAD" "$work/load-build"
+extra_load_start "$RT_LOAD" "$work/load-build"
 say "on vcan: real time $(basename "$RT_CONFIG") ${RT_SET:+(--set $RT_SET)}, $duration s, candump open, minimal node at 100 Hz"
 ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY ECBS_BENCH_RT_SECURITY=$RT_SECURITY ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
     vcan_scripts/vcan-run.sh -- tools/bench_suite/bench_realtime.sh --vcan "$work" 2> >(tee "$work/vcan-run.err" >&2)
 rc=$?
-load_end
+extra_load_stop
 sleep 0.1
 [[ $rc -eq 0 && -r $work/procs.txt && -r $work/bus.log ]] || fail "the vcan run exited with status $rc"
 vcan_way=$(sed -n 's/^vcan-run: \(native\|user-mode-linux [^ ]*\) .*/\1/p' "$work/vcan-run.err" | head -n1)

@@ -30,6 +30,10 @@ prog=bench-startup
 # shellcheck source=tools/bench_suite/bench_lib.sh
 . "$root/tools/bench_suite/bench_lib.sh"
 
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+    echo "usage: tools/bench_suite/${0##*/}   (no arguments; settings in the environment: see the script's header)"
+    exit 0
+fi
 [[ $# -eq 0 ]] || {
     echo "usage: tools/bench_suite/${0##*/}   (settings: see the header)" >&2
     exit 2
@@ -38,18 +42,18 @@ for p in ecbs-plant ecbs-ebc ecbs-gen ecbs-bms ecbs-decode; do
     [[ -x $BIN/$p ]] || fail "$BIN/$p not built (run: make all)"
 done
 command -v candump >/dev/null || fail "candump not installed (can-utils: vcan_scripts/setup.sh)"
-load_check "$RT_LOAD"
+extra_load_check "$RT_LOAD"
 work=$OUT/startup
 rm -rf "$work"
 mkdir -p "$work" || fail "cannot make $work"
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 
-load_begin "$RT_LOAD" "$work/load-build"
+extra_load_start "$RT_LOAD" "$work/load-build"
 say "on vcan: tests/integration/check_startup_order.sh, candump open, extra load: $RT_LOAD"
 ECBS_BIN=$BIN vcan_scripts/vcan-run.sh -- tests/integration/check_startup_order.sh >"$work/check.out" 2>"$work/vcan-run.err"
 rc=$?
-load_end
-load_end_avg=$(cut -d' ' -f1-3 /proc/loadavg)
+extra_load_stop
+load_end=$(cut -d' ' -f1-3 /proc/loadavg)
 
 read -r tried clean < <(sed -n 's/^start orders: \([0-9]*\) tried, \([0-9]*\) started clean$/\1 \2/p' "$work/check.out")
 [[ -n ${tried:-} && -n ${clean:-} ]] ||
@@ -68,7 +72,7 @@ orders=$(awk '
 
 {
     printf '{\n  "host": "%s", "nproc": %s, "loadavg_start": "%s", "loadavg_end": "%s", "vcan": "%s",\n' \
-        "$(uname -n)" "$(nproc)" "$load_start" "$load_end_avg" "${vcan_way:-unknown}"
+        "$(uname -n)" "$(nproc)" "$load_start" "$load_end" "${vcan_way:-unknown}"
     printf '  "load": "%s", "candump": true, "orders_tried": %s, "orders_clean": %s,\n  "orders": [' \
         "$RT_LOAD" "$tried" "$clean"
     sep=
@@ -82,7 +86,7 @@ orders=$(awk '
 } >"$OUT/startup.json" || fail "cannot write $OUT/startup.json"
 
 echo
-echo "start-up order benchmark ($(nproc) cores, load $load_start at start, $load_end_avg at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; candump open)"
+echo "start-up order benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; candump open)"
 printf '  %-6s %-20s %-6s %s\n' run order result "up on the bus within (ms)"
 while IFS='|' read -r run order result spread; do
     [[ -n $run ]] && printf '  %-6s %-20s %-6s %s\n' "$run" "$order" "$result" "$spread"
