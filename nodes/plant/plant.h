@@ -138,6 +138,16 @@ typedef struct {
     uint32_t front_locks, rear_locks; /* a wheel passed the tyre's friction peak while moving */
 } plant_truth_t;
 
+/*
+ * The last inputs (their bits) and results of one pure computation of the
+ * substep, to reuse when the next substep brings the same inputs (plant.c).
+ */
+typedef struct {
+    double in[5];
+    double out[3];
+    bool valid;
+} plant_memo_t;
+
 typedef struct {
     plant_cfg_t cfg;
     tyre_mf_t tyre;
@@ -152,6 +162,14 @@ typedef struct {
     double gen_phase_A, gen_temp_C;
     double rear_torque_Nm;
     plant_truth_t truth;
+    /* what plant_init() derives once from cfg (cfg does not change after it) */
+    double weight_N;              /* mass * g */
+    double grade_N;               /* the weight's component along the road */
+    phys_machine_t gen_m, rear_m; /* the two machines of cfg.veh */
+    /* see plant.c: the load split, the hydraulic force and torques, the generator's and the rear motor's
+     * lags, the generator torque, per wheel its force demand and its slip, the acceleration, the brake work
+     */
+    plant_memo_t memo_ff, memo_hyd, memo_lag[2], memo_gen, memo_wheel[2][2], memo_accel, memo_work;
 } plant_t;
 
 /* plant_default_cfg() - Table IV vehicle in the chosen profile with documented defaults. */
@@ -159,7 +177,9 @@ void plant_default_cfg(plant_cfg_t *cfg, plant_profile_t profile);
 
 /*
  * plant_init() - start at @v0_mps (wheels rolling with it), packs at their
- * initial SOC, contactors open until the BMS closes them.
+ * initial SOC, contactors open until the BMS closes them. The plant keeps a
+ * copy of @cfg and what follows from it: change a parameter with a new
+ * plant_init(), not in p->cfg.
  */
 void plant_init(plant_t *p, const plant_cfg_t *cfg, double v0_mps);
 
