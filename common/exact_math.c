@@ -1,8 +1,8 @@
 /*
- * exact_math.c - libm's round and llround, fmin's and fmax's NaN case, bit for bit. See exact_math.h.
+ * exact_math.c - libm's round, llround, fmin and fmax (on x86-64 their NaN case), bit for bit. See exact_math.h.
  *
- * On arm64 each is one instruction (frinta, fcvtas) and the builtins are
- * exactly that, as in libm there. On x86-64 without SSE4.1 the
+ * On arm64 each is one instruction (frinta, fcvtas, fminnm, fmaxnm) and the
+ * builtins are exactly that, as in libm there. On x86-64 without SSE4.1 the
  * compiler would call libm for them, so they are written out here, NaN,
  * signed-zero and halfway cases as glibc's.
  */
@@ -22,6 +22,16 @@ double ecbs_round(double x)
 long long ecbs_llround(double x)
 {
     return __builtin_llround(x);
+}
+
+double ecbs_fmin(double x, double y)
+{
+    return __builtin_fmin(x, y);
+}
+
+double ecbs_fmax(double x, double y)
+{
+    return __builtin_fmax(x, y);
 }
 
 #else

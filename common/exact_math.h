@@ -13,8 +13,7 @@
  * every object is compiled with -fno-math-errno (the top-level Makefile). The
  * rounding is in exact_math.c, out of line: the generated codec rounds in
  * each of its encoders, and one copy is smaller than one inlined into each.
- * fmin and fmax are inline (the plant's substep takes a dozen of them), with
- * only their NaN case out of line. */
+ */
 #ifndef ECBS_EXACT_MATH_H
 #define ECBS_EXACT_MATH_H
 
@@ -37,14 +36,18 @@ long long ecbs_llround(double x);
 double ecbs_min_max_nan(double x, double y);
 
 /* The smaller / larger; the other operand when one is a quiet NaN; for equal
- * operands (+0 and -0 among them) what libm returns on the target: on arm64
- * one instruction (fminnm, fmaxnm) as in libm; on x86-64 the second operand,
- * as glibc's minsd / maxsd. */
+ * operands (+0 and -0 among them) what libm returns on the target. On arm64
+ * one instruction each (fminnm, fmaxnm) as in libm, out of line in
+ * exact_math.c: gcc takes the builtins as commutative and, inlined, may swap
+ * the operands, which changes which of two NaNs comes back. On x86-64 inline
+ * (the plant's substep takes a dozen), the second operand of equal ones as
+ * glibc's minsd / maxsd, only the NaN case out of line. */
+#if defined(__aarch64__)
+double ecbs_fmin(double x, double y);
+double ecbs_fmax(double x, double y);
+#else
 static inline double ecbs_fmin(double x, double y)
 {
-#if defined(__aarch64__)
-    return __builtin_fmin(x, y);
-#else
     if (x < y)
         return x;
     /* Not always true: both comparisons are false when one is a NaN. */
@@ -52,21 +55,17 @@ static inline double ecbs_fmin(double x, double y)
     if (x >= y)
         return y;
     return ecbs_min_max_nan(x, y);
-#endif
 }
 
 static inline double ecbs_fmax(double x, double y)
 {
-#if defined(__aarch64__)
-    return __builtin_fmax(x, y);
-#else
     if (x > y)
         return x;
     // cppcheck-suppress knownConditionTrueFalse
     if (x <= y)
         return y;
     return ecbs_min_max_nan(x, y);
-#endif
 }
+#endif
 
 #endif
