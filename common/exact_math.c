@@ -1,5 +1,5 @@
 /*
- * exact_math.c - libm's round, llround, fmin and fmax (on x86-64 their NaN case), bit for bit. See exact_math.h.
+ * exact_math.c - libm's round, llround, fmin and fmax, bit for bit. See exact_math.h.
  *
  * On arm64 each is one instruction (frinta, fcvtas, fminnm, fmaxnm) and the
  * builtins are exactly that, as in libm there. On x86-64 without SSE4.1 the
