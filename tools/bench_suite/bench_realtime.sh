@@ -262,7 +262,7 @@ rows=$(($(wc -l <"$work/realtime.csv") - 1))
 fault_rows=$(awk -F, -v s="$STARTUP_S" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "faults") c = i; next }
     $1 >= s && $c != 0 { n++ } END { print n + 0 }' "$work/realtime.csv")
 rt_energy=$(json_num "$work/realtime.json" energy_Wh)
-energy_dev=$(awk -v a="$rt_energy" -v b="$sim_energy" 'BEGIN { if (b == 0) print 0; else printf "%+.1f", 100 * (a - b) / b }')
+energy_dev=$(awk -v a="$rt_energy" -v b="$sim_energy" 'BEGIN { if (b == 0) print 0; else printf "%.1f", 100 * (a - b) / b }')
 overruns=0
 for n in ebc gen bms; do overruns=$((overruns + $(rt_field $n overruns))); done
 ebc_late=$(sed -n 's/.*EBC_BrakeCmd: \([0-9]*\) sent.* \([0-9]*\) late.*/\2/p' "$work/logs/ebc.log" | tail -n1)
