@@ -4,6 +4,7 @@
 #include "e2e.h"
 
 #include <errno.h>
+#include <string.h>
 
 #include "crc8.h"
 #include "ecbs_assert.h"
@@ -57,11 +58,18 @@ int e2e_cfg_valid(const e2e_cfg_t *cfg)
 
 uint8_t e2e_crc(uint16_t data_id, const uint8_t *data, size_t len)
 {
-    const uint8_t id[2] = { (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8) };
+    /* The data id's two bytes and the payload after the CRC byte are one
+     * stream: copied into one buffer, a classical frame's 2 + 7 bytes take
+     * two steps of the sliced CRC (8 bytes, then 1) instead of three. */
+    uint8_t s[2 + E2E_MAX_DLC - 1] = { (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8) };
     uint8_t r;
 
     ECBS_ASSERT(data && len >= 1);
-    r = crc8_update(crc8_init(), id, sizeof id);
+    if (len <= E2E_MAX_DLC) {
+        memcpy(s + 2, data + 1, len - 1);
+        return crc8_final(crc8_update(crc8_init(), s, len + 1));
+    }
+    r = crc8_update(crc8_init(), s, 2);
     r = crc8_update(r, data + 1, len - 1);
     return crc8_final(r);
 }

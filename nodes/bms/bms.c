@@ -213,7 +213,8 @@ static void latch_update(bms_t *s, bms_latch_t *l, bool trip, bool clear, bool m
     }
 }
 
-static unsigned pack_faults(const bms_pack_t *pk)
+/* The latched kinds as BMS_F_* bits, read from the latches: protect()'s result, kept in pk->faults. */
+static unsigned latched_bits(const bms_pack_t *pk)
 {
     unsigned bits = 0;
 
@@ -221,6 +222,12 @@ static unsigned pack_faults(const bms_pack_t *pk)
         if (pk->latch[k].latched)
             bits |= 1u << k;
     return bits;
+}
+
+/* The latches change only in protect(), after which bms_step() sets pk->faults: a step asks this a dozen times. */
+static unsigned pack_faults(const bms_pack_t *pk)
+{
+    return pk->faults;
 }
 
 /* @sense_excused: the pack's sensing has never been received, within the start-up grace (no SENSE trip). */
@@ -615,6 +622,7 @@ void bms_step(bms_t *s, const bms_in_t *in, uint64_t now_us, bms_out_t *out)
     for (int p = 0; p < BMS_PACKS; p++) {
         ocv_init(s, p, now_us);
         protect(s, p, sense_excused[p], now_us);
+        s->pack[p].faults = latched_bits(&s->pack[p]);
     }
     if (!s->pref_set && s->pack[0].soc_valid && s->pack[1].soc_valid) {
         s->pref_dsg = s->pack[1].soc > s->pack[0].soc ? 1 : 0; /* the fuller pack drives first */

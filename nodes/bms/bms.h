@@ -214,6 +214,7 @@ typedef struct {
     bool rest_on;  /* resting (OCV initialisation) since rest_since_us */
     uint64_t rest_since_us;
     bms_latch_t latch[BMS_FAULT_KINDS];
+    unsigned faults; /* the latched kinds as BMS_F_* bits, kept by bms_step() after each judgement */
     bms_switch_t sw_cmd;
     bool moving;        /* its switch changes in the transition under way */
     bms_pack_in_t last; /* last valid sensed values */
