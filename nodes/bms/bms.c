@@ -224,7 +224,8 @@ static unsigned latched_bits(const bms_pack_t *pk)
     return bits;
 }
 
-/* The latches change only in protect(), after which bms_step() sets pk->faults: a step asks this a dozen times. */
+/* The latches change only in protect(), after which bms_step() sets pk->faults: a step asks a dozen
+ * times. */
 static unsigned pack_faults(const bms_pack_t *pk)
 {
     return pk->faults;
