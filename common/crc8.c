@@ -107,7 +107,7 @@ uint8_t crc8_update(uint8_t reg, const void *data, size_t len)
 {
     const uint8_t *p = data;
 
-    while (len > 0) { /* one call site: the compiler inlines it */
+    while (len > 0) { /* small: the compiler inlines it */
         size_t n = len < 8 ? len : 8;
 
         reg = update_sliced(reg, p, n);
@@ -115,6 +115,20 @@ uint8_t crc8_update(uint8_t reg, const void *data, size_t len)
         len -= n;
     }
     return reg;
+}
+
+uint8_t crc8_update_pair(uint8_t reg, uint8_t b0, uint8_t b1, const void *data, size_t len)
+{
+    const uint8_t *p = data;
+    size_t n = len < 6 ? len : 6;
+    /* By linearity the two bytes' shares, slice[n + 1] and slice[n], beside
+     * those of the n bytes after them: update_sliced() from a zero register
+     * (every table maps 0 to 0) is exactly the n bytes' share. */
+    unsigned r = slice[n + 1][reg ^ b0] ^ slice[n][b1];
+
+    if (n > 0)
+        r ^= update_sliced(0u, p, n);
+    return len > n ? crc8_update((uint8_t)r, p + n, len - n) : (uint8_t)r;
 }
 
 uint8_t crc8_final(uint8_t reg)

@@ -34,6 +34,14 @@ uint8_t crc8_init(void);
  */
 uint8_t crc8_update(uint8_t reg, const void *data, size_t len);
 
+/*
+ * crc8_update_pair() - what crc8_update() gives for the bytes @b0, @b1 and
+ * then the @len bytes at @data, without copying them into one buffer: the
+ * two bytes and up to 6 of @data take one sliced step (E2E's data id before
+ * the payload: a classical frame's 9 bytes in two steps).
+ */
+uint8_t crc8_update_pair(uint8_t reg, uint8_t b0, uint8_t b1, const void *data, size_t len);
+
 /* crc8_final() - the CRC of everything fed so far: @reg ^ CRC8_XOROUT. */
 uint8_t crc8_final(uint8_t reg);
 

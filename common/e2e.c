@@ -4,7 +4,6 @@
 #include "e2e.h"
 
 #include <errno.h>
-#include <string.h>
 
 #include "crc8.h"
 #include "ecbs_assert.h"
@@ -58,20 +57,10 @@ int e2e_cfg_valid(const e2e_cfg_t *cfg)
 
 uint8_t e2e_crc(uint16_t data_id, const uint8_t *data, size_t len)
 {
-    /* The data id's two bytes and the payload after the CRC byte are one
-     * stream: copied into one buffer, a classical frame's 2 + 7 bytes take
-     * two steps of the sliced CRC (8 bytes, then 1) instead of three. */
-    uint8_t s[2 + E2E_MAX_DLC - 1] = { (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8) };
-    uint8_t r;
-
     ECBS_ASSERT(data && len >= 1);
-    if (len <= E2E_MAX_DLC) {
-        memcpy(s + 2, data + 1, len - 1);
-        return crc8_final(crc8_update(crc8_init(), s, len + 1));
-    }
-    r = crc8_update(crc8_init(), s, 2);
-    r = crc8_update(r, data + 1, len - 1);
-    return crc8_final(r);
+    /* The data id low byte first, then the payload after the CRC byte: one stream. */
+    return crc8_final(
+        crc8_update_pair(crc8_init(), (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8), data + 1, len - 1));
 }
 
 void e2e_tx_init(e2e_tx_t *tx)

@@ -64,11 +64,12 @@ int node_heartbeat_build(msg_tx_t *tx, int state, int fault_code, uint32_t fault
 {
     const double values[] = { state, fault_code, fault_count, rx_errors };
     const ecbs_msg_info_t *info = tx->info;
-    uint64_t raw_words[64] = { 0 }; /* room for the raw struct of any message, aligned */
+    uint64_t raw_words[64]; /* room for the raw struct of any message, aligned */
     struct can_frame f;
 
     if (info->struct_size > sizeof(raw_words))
         return -EINVAL;
+    memset(raw_words, 0, info->struct_size); /* what pack reads of it, not all 512 bytes a frame */
     if (fields(info, values, (uint8_t *)raw_words) != 0xFu || msg_tx_frame(tx, raw_words, &f) != 0)
         return -EINVAL;
     memcpy(data, f.data, sizeof(f.data));

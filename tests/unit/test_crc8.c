@@ -153,6 +153,26 @@ static void test_sliced_equals_bytewise(void **state)
             }
 }
 
+/* Cases: crc8_update_pair() equals crc8_update() over the two bytes and the data in one buffer, for every
+ * start register, 0..20 data bytes and a spread of byte pairs. */
+static void test_pair_equals_one_buffer(void **state)
+{
+    uint8_t buf[2 + 20];
+    uint32_t x = 0x2545F491u;
+
+    (void)state;
+    for (unsigned reg = 0; reg < 256; reg++)
+        for (size_t n = 0; n <= 20; n++)
+            for (int k = 0; k < 8; k++) {
+                for (size_t i = 0; i < sizeof buf; i++) {
+                    x = x * 1103515245u + 12345u;
+                    buf[i] = (uint8_t)(x >> 16);
+                }
+                assert_int_equal(crc8_update_pair((uint8_t)reg, buf[0], buf[1], buf + 2, n),
+                                 crc8_update((uint8_t)reg, buf, n + 2));
+            }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +183,7 @@ int main(void)
         cmocka_unit_test(test_incremental),
         cmocka_unit_test(test_random_against_reference),
         cmocka_unit_test(test_sliced_equals_bytewise),
+        cmocka_unit_test(test_pair_equals_one_buffer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
