@@ -126,9 +126,10 @@ uint8_t crc8_update_pair(uint8_t reg, uint8_t b0, uint8_t b1, const void *data, 
      * (every table maps 0 to 0) is exactly the n bytes' share. */
     unsigned r = slice[n + 1][reg ^ b0] ^ slice[n][b1];
 
-    if (n > 0)
-        r ^= update_sliced(0u, p, n);
-    return len > n ? crc8_update((uint8_t)r, p + n, len - n) : (uint8_t)r;
+    if (len == 0)
+        return (uint8_t)r; /* @data may be NULL: no pointer arithmetic on it */
+    r ^= update_sliced(0u, p, n);
+    return crc8_update((uint8_t)r, p + n, len - n);
 }
 
 uint8_t crc8_final(uint8_t reg)

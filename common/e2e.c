@@ -59,8 +59,8 @@ uint8_t e2e_crc(uint16_t data_id, const uint8_t *data, size_t len)
 {
     ECBS_ASSERT(data && len >= 1);
     /* The data id low byte first, then the payload after the CRC byte: one stream. */
-    return crc8_final(
-        crc8_update_pair(crc8_init(), (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8), data + 1, len - 1));
+    return crc8_final(crc8_update_pair(crc8_init(), (uint8_t)(data_id & 0xFFu), (uint8_t)(data_id >> 8),
+                                       data + 1, len - 1));
 }
 
 void e2e_tx_init(e2e_tx_t *tx)
