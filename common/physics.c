@@ -3,6 +3,7 @@
  */
 #include "physics.h"
 
+#include <float.h>
 #include <math.h>
 
 #include "exact_math.h"
@@ -19,6 +20,9 @@ double phys_mps_to_kmh(double v_mps)
 
 double phys_J_to_Wh(double e_J)
 {
+    /* A zero over 3600 is that very zero (its sign too): no division, as for most of a run's substeps. */
+    if (e_J == 0.0)
+        return e_J;
     return e_J / 3600.0;
 }
 
@@ -52,13 +56,22 @@ double phys_current_for_power_A(double p_W, double v_V)
 {
     if (v_V <= 0.0)
         return 0.0;
+    /* No power: a zero over a positive voltage (infinite too, not NaN) is that very zero, no division. */
+    if (p_W == 0.0 && v_V == v_V)
+        return p_W;
     return p_W / v_V;
 }
 
 double phys_soc_after(double soc, double i_A, double dt_s, double capacity_Ah)
 {
     /* Ah -> As: the integral of eq. 4 is in ampere-seconds. */
-    return soc + i_A * dt_s / (capacity_Ah * 3600.0);
+    const double charge_As = i_A * dt_s, capacity_As = capacity_Ah * 3600.0;
+
+    /* A pack without current (the idle one, every substep): a zero divided by a positive finite
+     * number is that very zero, so the division (tens of cycles) is not done. */
+    if (charge_As == 0.0 && capacity_As > 0.0 && capacity_As <= DBL_MAX)
+        return soc + charge_As;
+    return soc + charge_As / capacity_As;
 }
 
 double phys_torque_Nm(double kt_Nm_per_A, double i_A)

@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <string.h>
 
 #include "physics.h"
 
@@ -101,6 +102,56 @@ static void test_soc_after(void **state)
     assert_near(phys_soc_after(0.5, 15.0, 60.0, 30.0), 0.5 + 0.0083333, 1e-7);
     assert_near(phys_soc_after(0.5, -15.0, 60.0, 30.0), 0.5 - 0.0083333, 1e-7);
     assert_true(phys_soc_after(0.42, 10.0, 0.0, 30.0) == 0.42);
+}
+
+/* The equation as written, without the zero-current shortcut. */
+static double soc_after_plain(double soc, double i_A, double dt_s, double capacity_Ah)
+{
+    return soc + i_A * dt_s / (capacity_Ah * 3600.0);
+}
+
+/* Cases: the zero-current shortcut gives the plain division's bits (the zero's sign) for every mix of
+ * signed zeros, tiny and huge values, infinities and NaN in all four arguments. */
+static void test_soc_after_zero_current_bits(void **state)
+{
+    const double v[] = { 0.0, -0.0, 0.6, -0.6, 1e-300, 5e-324, 1e300, 30.0, -30.0, INFINITY, -INFINITY, NAN };
+    const size_t n = sizeof v / sizeof v[0];
+
+    (void)state;
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = 0; b < n; b++)
+            for (size_t c = 0; c < n; c++)
+                for (size_t d = 0; d < n; d++) {
+                    double got = phys_soc_after(v[a], v[b], v[c], v[d]);
+                    double want = soc_after_plain(v[a], v[b], v[c], v[d]);
+
+                    /* Of two NaN operands an addition returns the one the compiler put first,
+                     * not something the formula decides: a NaN is compared as a NaN. */
+                    if (isnan(want))
+                        assert_true(isnan(got));
+                    else
+                        assert_memory_equal(&got, &want, sizeof got);
+                }
+}
+
+/* Cases: the zero shortcuts of phys_J_to_Wh() and phys_current_for_power_A() against the plain division,
+ * bit for bit (the zero's sign), for the same values. */
+static void test_zero_over_bits(void **state)
+{
+    const double v[] = { 0.0, -0.0, 0.6, -0.6, 1e-300, 5e-324, 1e300, 30.0, -30.0, INFINITY, -INFINITY, NAN };
+    const size_t n = sizeof v / sizeof v[0];
+
+    (void)state;
+    for (size_t a = 0; a < n; a++) {
+        double got = phys_J_to_Wh(v[a]), want = v[a] / 3600.0;
+
+        assert_true(isnan(want) ? isnan(got) : memcmp(&got, &want, sizeof got) == 0);
+        for (size_t b = 0; b < n; b++) {
+            got = phys_current_for_power_A(v[a], v[b]);
+            want = v[b] <= 0.0 ? 0.0 : v[a] / v[b];
+            assert_true(isnan(want) ? isnan(got) : memcmp(&got, &want, sizeof got) == 0);
+        }
+    }
 }
 
 /* Cases: eq. 5 T = Kt I (0.5 * 35.0625 = 17.53 N*m) and its inverse; Kt = 0 and Kt < 0 -> 0. */
@@ -269,6 +320,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_conversions),
+        cmocka_unit_test(test_soc_after_zero_current_bits),
+        cmocka_unit_test(test_zero_over_bits),
         cmocka_unit_test(test_kinetic_energy),
         cmocka_unit_test(test_recovered_energy),
         cmocka_unit_test(test_baseline_energy),
