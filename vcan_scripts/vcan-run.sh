@@ -20,6 +20,13 @@
 #   ECBS_UML_RMEM      guest net.core.rmem_default/rmem_max in bytes
 #                      (default 16 MiB; see uml-init.sh for why)
 #   ECBS_VCAN_VERBOSE  1: also print the guest's boot time
+#   ECBS_UML_CPUS      host CPUs the guest runs on (taskset -c list, e.g. 0);
+#                      empty (default): wherever the host puts it
+#   ECBS_UML_FIFO      1..99: the guest's processes at host SCHED_FIFO with
+#                      this priority (chrt -f); 0 (default): the host's default
+#                      class. Priorities inside the guest order the guest's own
+#                      processes only; to the host the whole guest is these
+#                      processes (docs/VCAN.md, "The guest on a busy host")
 #
 # Exit status: CMD's; 2 for a usage error or an invalid interface name;
 # 124 on timeout; 125 when no vcan could be provided (the message names what
@@ -78,6 +85,11 @@ uml_mem=${ECBS_UML_MEM:-512M}
 [[ $uml_mem =~ ^[0-9]+[KkMmGg]?$ ]] || die "ECBS_UML_MEM='$uml_mem' (use e.g. 512M)" 2
 uml_rmem=${ECBS_UML_RMEM:-16777216}
 [[ $uml_rmem =~ ^[0-9]+$ && $uml_rmem -ge 4096 ]] || die "ECBS_UML_RMEM='$uml_rmem' (bytes, e.g. 16777216)" 2
+
+uml_cpus=${ECBS_UML_CPUS:-}
+[[ -z $uml_cpus || $uml_cpus =~ ^[0-9]+([,-][0-9]+)*$ ]] || die "ECBS_UML_CPUS='$uml_cpus' (a CPU list, e.g. 0 or 0-1)" 2
+uml_fifo=${ECBS_UML_FIFO:-0}
+[[ $uml_fifo =~ ^([0-9]|[1-9][0-9])$ ]] || die "ECBS_UML_FIFO='$uml_fifo' (0, or a priority 1..99)" 2
 
 command -v timeout >/dev/null 2>&1 || die "'timeout' not found: install coreutils"
 
@@ -319,11 +331,23 @@ run_uml() {
     local t0
     t0=$(date +%s.%N)
     umid=ecbs-$$-$RANDOM
+    # Where and at what host priority the guest runs (ECBS_UML_CPUS, ECBS_UML_FIFO):
+    # taskset and chrt exec UML in turn, so the recorded pid stays UML's.
+    local uml_place=()
+    if [[ -n $uml_cpus ]]; then
+        command -v taskset >/dev/null 2>&1 || die "ECBS_UML_CPUS: 'taskset' not found (util-linux)"
+        uml_place+=(taskset -c "$uml_cpus")
+    fi
+    if ((uml_fifo > 0)); then
+        command -v chrt >/dev/null 2>&1 || die "ECBS_UML_FIFO: 'chrt' not found (util-linux)"
+        uml_place+=(chrt -f "$uml_fifo")
+    fi
     # con0 (the kernel console and UML's own chatter) goes to a log we show
     # only if the guest fails; con1/con2 are the guest's stdout/stderr.
     # The launcher records UML's pid (exec keeps it) for reap_uml.
     # shellcheck disable=SC2016 # $0/$$ expand in the launcher, not here
-    run_bg bash -c 'echo $$ >"$0/uml.pid" && LD_PRELOAD="$0/uml-xstate.so" exec "$@"' "$jobdir" "$uml_bin" "mem=$uml_mem" rootfstype=hostfs rootflags=/ rw \
+    run_bg bash -c 'echo $$ >"$0/uml.pid" && LD_PRELOAD="$0/uml-xstate.so" exec "$@"' "$jobdir" \
+        "${uml_place[@]}" "$uml_bin" "mem=$uml_mem" rootfstype=hostfs rootflags=/ rw \
         "init=$jobdir/init.sh" quiet "uml_dir=$jobdir/uml" "umid=$umid" \
         "GLIBC_TUNABLES=$uml_glibc_tunables" \
         con=null con0=null,fd:1 con1=null,fd:3 con2=null,fd:4 \

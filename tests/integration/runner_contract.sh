@@ -9,7 +9,7 @@
 #      line on stderr before CMD's own
 #   2. `false` -> 1
 #   3. a command that does not exist -> 127
-#   4. invalid interface name -> exit 2 and one stderr line naming it
+#   4. invalid interface name, ECBS_UML_CPUS or ECBS_UML_FIFO -> exit 2 and one stderr line naming it
 #   5. ECBS_VCAN_TIMEOUT=3 on `sleep 600` -> 124, a "timed out" line and no
 #      process of that run left behind (a stopped UML helper once was)
 #   6. afterwards: no temp files left in TMPDIR, no ~/.uml created
@@ -73,6 +73,12 @@ check "invalid interface name: one stderr line naming it ($(cat "$work/err"))" $
 rc=$?
 [[ $rc -eq 2 && $(wc -l <"$work/err") -eq 1 && $(cat "$work/err") == *0123456789abcdef* ]]
 check "16-character interface name refused (got $rc: $(cat "$work/err"))" $?
+for bad in ECBS_UML_CPUS=first ECBS_UML_FIFO=100; do
+    env "$bad" "$run" true </dev/null >/dev/null 2>"$work/err"
+    rc=$?
+    [[ $rc -eq 2 && $(wc -l <"$work/err") -eq 1 && $(cat "$work/err") == *"${bad%%=*}='${bad#*=}'"* ]]
+    check "$bad refused: exit 2, one line naming it (got $rc: $(cat "$work/err"))" $?
+done
 
 # 5
 ECBS_VCAN_TIMEOUT=3 "$run" sleep 600 </dev/null >/dev/null 2>"$work/err"

@@ -58,7 +58,11 @@ dispatch() {
 }
 
 # The extra load of the targets' condition (ECBS_BENCH_RT_LOAD=build): a `nice -n 19 make -j1` of
-# this tree, into its own build directory, looping on the host while a vcan run measures.
+# this tree, into its own build directory, looping on the host while a vcan run measures. On a host
+# with two or more CPUs it runs on the last one and the guest (ECBS_UML_CPUS) on the first: the
+# build "on the other core". Unpinned, the host put the build's compilers on the CPU of the guest's
+# processes often enough to stop the whole guest for 25 to 85 ms (docs/VCAN.md, "The guest on a
+# busy host").
 # extra_load_check VALUE: fail unless none or build. extra_load_start VALUE DIR: start it (build) in DIR, or
 # nothing (none). extra_load_stop: stop it, wait for it, remove its directory.
 extra_load_check() {
@@ -66,17 +70,34 @@ extra_load_check() {
 }
 extra_load_pid=''
 extra_load_dir=''
+extra_load_cpus() { # the CPU list the load runs on: the last CPU, or nothing on a 1-CPU host
+    local n
+    n=$(nproc 2>/dev/null || echo 1)
+    ((n >= 2)) && command -v taskset >/dev/null && echo $((n - 1))
+}
 extra_load_start() {
     [[ $1 == build ]] || return 0
     extra_load_dir=$2
-    say "load: nice -n 19 make -j1 of this tree, looping"
+    local pin=() cpus
+    cpus=$(extra_load_cpus)
+    [[ -n $cpus ]] && pin=(taskset -c "$cpus")
+    say "load: nice -n 19 make -j1 of this tree, looping${cpus:+ on CPU $cpus}"
     (
         while :; do
-            nice -n 19 make -s -j1 BUILD="$extra_load_dir" all >/dev/null 2>&1
+            "${pin[@]}" nice -n 19 make -s -j1 BUILD="$extra_load_dir" all >/dev/null 2>&1
             rm -rf "$extra_load_dir"
         done
     ) &
     extra_load_pid=$!
+}
+# guest_placement LOAD PRIORITY: the ECBS_UML_* settings (vcan-run.sh) of a measured run: with the
+# build load on a host of two or more CPUs the guest on CPU 0; with PRIORITY > 0 (the daemons'
+# SCHED_FIFO inside the guest) the guest's processes at host SCHED_FIFO PRIORITY too, since a
+# priority inside the guest orders the guest's own processes only. Prints VAR=VALUE words for env.
+guest_placement() {
+    local cpus
+    cpus=$( [[ $1 == build ]] && extra_load_cpus)
+    echo "ECBS_UML_CPUS=${cpus:+0} ECBS_UML_FIFO=$2"
 }
 extra_load_stop() {
     [[ -n $extra_load_pid ]] || return 0

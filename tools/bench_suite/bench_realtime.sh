@@ -33,11 +33,13 @@
 #                           [events=4 v0_kmh=20 spacing_m=20 dwell_s=0.5]: about 27 s;
 #                           events=90 gives the 10-minute run
 #   ECBS_BENCH_RT_LOAD      none, or build: a `nice -n 19 make -j1` of this tree looping
-#                           on the host during the vcan run [none]
+#                           on the host during the vcan run, on the host's last CPU, the
+#                           guest on its first (bench_lib.sh, guest_placement) [none]
 #   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the EBC and the minimal node's echo at SCHED_FIFO
 #                           with this priority (chrt -f N, both alike; without the
 #                           mlockall of [daemon] realtime_priority, which would count in
-#                           the EBC's VmHWM): the same scheduling class for both [0]
+#                           the EBC's VmHWM): the same scheduling class for both; under
+#                           UML the guest at host SCHED_FIFO N as well [0]
 #   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
 #                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
 #   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [3]
@@ -198,6 +200,7 @@ sim_x_notrace=$(sim_speed no)
 extra_load_start "$RT_LOAD" "$work/load-build"
 say "on vcan: real time $(basename "$RT_CONFIG") ${RT_SET:+(--set $RT_SET)}, $duration s, candump open, minimal node at 100 Hz"
 ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY ECBS_BENCH_RT_SECURITY=$RT_SECURITY ECBS_BENCH_RT_DURATION_S=$duration ECBS_VCAN_TIMEOUT=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 2 + 300 }') \
+    env $(guest_placement "$RT_LOAD" "$RT_PRIORITY") \
     vcan_scripts/vcan-run.sh -- tools/bench_suite/bench_realtime.sh --vcan "$work" 2> >(tee "$work/vcan-run.err" >&2)
 rc=$?
 extra_load_stop

@@ -50,7 +50,7 @@ load_start=$(cut -d' ' -f1-3 /proc/loadavg)
 
 extra_load_start "$RT_LOAD" "$work/load-build"
 say "on vcan: tests/integration/check_startup_order.sh, candump open, extra load: $RT_LOAD"
-ECBS_BIN=$BIN vcan_scripts/vcan-run.sh -- tests/integration/check_startup_order.sh >"$work/check.out" 2>"$work/vcan-run.err"
+env $(guest_placement "$RT_LOAD" 0) ECBS_BIN=$BIN vcan_scripts/vcan-run.sh -- tests/integration/check_startup_order.sh >"$work/check.out" 2>"$work/vcan-run.err"
 rc=$?
 extra_load_stop
 load_end=$(cut -d' ' -f1-3 /proc/loadavg)
