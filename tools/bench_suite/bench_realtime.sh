@@ -42,7 +42,7 @@
 #                           UML the guest at host SCHED_FIFO N as well [0]
 #   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
 #                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
-#   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [3]
+#   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [5]
 #   ECBS_BENCH_SIM_CONFIG   scenario for the sim speed [tools/scenarios/urban.ini]
 set -uo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -55,7 +55,7 @@ RT_SET=${ECBS_BENCH_RT_SET-events=4 v0_kmh=20 spacing_m=20 dwell_s=0.5}
 RT_LOAD=${ECBS_BENCH_RT_LOAD:-none}
 RT_PRIORITY=${ECBS_BENCH_RT_PRIORITY:-0}
 RT_SECURITY=${ECBS_BENCH_RT_SECURITY:-off}
-SIM_RUNS=${ECBS_BENCH_SIM_RUNS:-3}
+SIM_RUNS=${ECBS_BENCH_SIM_RUNS:-5}
 SIM_CONFIG=${ECBS_BENCH_SIM_CONFIG:-tools/scenarios/urban.ini}
 PING_ID=0x600 # unused by the DBC; the echo answers on 0x601
 STARTUP_S=1   # trace rows before this are start-up (every node's grace)
@@ -182,20 +182,28 @@ duration=$(json_num "$work/sim.json" duration_s)
 sim_energy=$(json_num "$work/sim.json" energy_Wh)
 [[ -n $duration && -n $sim_energy ]] || fail "no duration_s / energy_Wh in $work/sim.json"
 
-# The sim's speed with and without its trace.
-sim_speed() { # sim_speed TRACE(yes|no): the median simulated s per wall s
-    local i t0 t1 r=() args=(--config "$SIM_CONFIG" -q -j "$work/speed.json")
+# The sim's speed with and without its trace: simulated s per CPU s of the process (user + system,
+# bash's `time`: on a shared host the wall clock also counts the time it waited for a CPU), the
+# median and the best of SIM_RUNS runs, and the median per wall s.
+sim_speed() { # sim_speed TRACE(yes|no): "MEDIAN_CPU BEST_CPU MEDIAN_WALL" x real time
+    local i t0 t1 cpu sim_s cpu_x=() wall_x=() args=(--config "$SIM_CONFIG" -q -j "$work/speed.json")
     [[ $1 == yes ]] && args+=(-t "$work/speed.csv")
     for i in $(seq 1 "$SIM_RUNS"); do
         t0=$(now_s)
-        "$BIN/ecbs-sim" "${args[@]}" >/dev/null 2>&1 || fail "ecbs-sim $SIM_CONFIG failed"
+        cpu=$( { TIMEFORMAT='%3U %3S'; time "$BIN/ecbs-sim" "${args[@]}" >/dev/null 2>&1 || echo fail; } 2>&1)
         t1=$(now_s)
-        r+=("$(div "$(json_num "$work/speed.json" duration_s)" "$(sub "$t1" "$t0")")")
+        [[ $cpu != *fail* ]] || fail "ecbs-sim $SIM_CONFIG failed"
+        sim_s=$(json_num "$work/speed.json" duration_s)
+        cpu_x+=("$(awk -v s="$sim_s" -v u="${cpu% *}" -v k="${cpu#* }" 'BEGIN { c = u + k; if (c < 0.001) c = 0.001; printf "%.2f", s / c }')")
+        wall_x+=("$(div "$sim_s" "$(sub "$t1" "$t0")")")
     done
-    printf '%s\n' "${r[@]}" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'
+    local med='{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'
+    echo "$(printf '%s\n' "${cpu_x[@]}" | sort -g | awk "$med")" \
+        "$(printf '%s\n' "${cpu_x[@]}" | sort -g | tail -n1)" \
+        "$(printf '%s\n' "${wall_x[@]}" | sort -g | awk "$med")"
 }
-sim_x_trace=$(sim_speed yes)
-sim_x_notrace=$(sim_speed no)
+read -r sim_x_trace sim_best_trace sim_wall_trace < <(sim_speed yes)
+read -r sim_x_notrace sim_best_notrace sim_wall_notrace < <(sim_speed no)
 
 extra_load_start "$RT_LOAD" "$work/load-build"
 say "on vcan: real time $(basename "$RT_CONFIG") ${RT_SET:+(--set $RT_SET)}, $duration s, candump open, minimal node at 100 Hz"
@@ -311,8 +319,8 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
     printf '             "gen_input_timeouts": %s, "ebc_faults": %s, "bms_fault_events": %s, "plant_ticks_missed": %s},\n' \
         "$gen_timeouts" "${ebc_faults:-0}" "${bms_faults:-0}" "${plant_missed:-0}"
     printf '  "energy_Wh": {"realtime": %s, "sim": %s, "deviation_pct": %s},\n' "${rt_energy:-0}" "$sim_energy" "$energy_dev"
-    printf '  "sim_x_realtime": {"scenario": "%s", "with_trace": %s, "without_trace": %s}\n}\n' \
-        "$SIM_CONFIG" "$sim_x_trace" "$sim_x_notrace"
+    printf '  "sim_x_realtime": {"scenario": "%s", "runs": %s, "with_trace": %s, "without_trace": %s, "best_with_trace": %s, "best_without_trace": %s, "wall_with_trace": %s, "wall_without_trace": %s}\n}\n' \
+        "$SIM_CONFIG" "$SIM_RUNS" "$sim_x_trace" "$sim_x_notrace" "$sim_best_trace" "$sim_best_notrace" "$sim_wall_trace" "$sim_wall_notrace"
 } >"$OUT/realtime.json" || fail "cannot write $OUT/realtime.json"
 
 echo
@@ -341,6 +349,6 @@ stalls_line=
 for n in ebc gen bms plant; do stalls_line+=" $n $(stalls "$n") (longest $(longest_stall "$n") us)"; done
 echo "  stalls (wake-ups > 2 ms after their deadline):$stalls_line"
 echo "  energy: real time ${rt_energy:-?} Wh, ecbs-sim $sim_energy Wh ($energy_dev %)"
-echo "  ecbs-sim $(basename "$SIM_CONFIG"): ${sim_x_trace} x real time with its trace, ${sim_x_notrace} x without"
+echo "  ecbs-sim $(basename "$SIM_CONFIG") x real time per CPU s, median (best) of $SIM_RUNS: ${sim_x_trace} (${sim_best_trace}) with its trace, ${sim_x_notrace} (${sim_best_notrace}) without; per wall s ${sim_wall_trace} / ${sim_wall_notrace}"
 echo "  $OUT/realtime.json"
 exit 0
