@@ -35,11 +35,11 @@
 #   ECBS_BENCH_RT_LOAD      none, or build: a `nice -n 19 make -j1` of this tree looping
 #                           on the host during the vcan run, on the host's last CPU, the
 #                           guest on its first (bench_lib.sh, guest_placement) [none]
-#   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the EBC and the minimal node's echo at SCHED_FIFO
-#                           with this priority (chrt -f N, both alike; without the
+#   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the four programs and the minimal node's echo at
+#                           SCHED_FIFO with this priority (chrt -f N, all alike; without the
 #                           mlockall of [daemon] realtime_priority, which would count in
-#                           the EBC's VmHWM): the same scheduling class for both; under
-#                           UML the guest at host SCHED_FIFO N as well [0]
+#                           the VmHWM): the EBC and the echo in the same scheduling class;
+#                           under UML the guest at host SCHED_FIFO N as well [0]
 #   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
 #                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
 #   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [5]
@@ -91,7 +91,7 @@ vcan_part() {
         sec=(--set bus.security=secoc --set bus.key_id=1 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
     fi
 
-    # the lever path and the minimal node in the same scheduling class (docs/BENCH.md, "The lever path")
+    # the daemons and the minimal node in the same scheduling class (docs/BENCH.md, "The lever path")
     local prio=()
     if ((RT_PRIORITY > 0)); then
         command -v chrt >/dev/null || fail "ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY: no chrt (util-linux)"
@@ -103,16 +103,16 @@ vcan_part() {
     bg_pid[echo]=$!
     "${prio[@]}" "$BIN/ecbs-ebc" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
     bg_pid[ebc]=$!
-    "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
+    "${prio[@]}" "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
     bg_pid[gen]=$!
-    "$BIN/ecbs-bms" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
+    "${prio[@]}" "$BIN/ecbs-bms" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
     bg_pid[bms]=$!
     sleep 1
     n_pings=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 100 }')
     "$BIN/ecbs-bustest" ping -i "$IF" -n "$n_pings" --id "$PING_ID" --gap-us 10000 --timeout-ms 60000 \
         >"$dir/logs/ping.log" 2>&1 &
     bg_pid[ping]=$!
-    "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" "${sec[@]}" -i "$IF" -v \
+    "${prio[@]}" "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" "${sec[@]}" -i "$IF" -v \
         -t "$tmp/realtime.csv" -j "$tmp/realtime.json" -m realtime-vcan >"$dir/logs/plant.log" 2>&1 &
     bg_pid[plant]=$!
 
