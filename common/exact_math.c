@@ -47,8 +47,9 @@ double ecbs_round(double x)
      * fraction); comparing the fraction, not a + 0.5, keeps
      * 0.49999999999999994 from rounding up. */
     double t = (double)(int64_t)a;
-    if (a - t >= 0.5)
-        t += 1.0;
+    /* t + 0.0 is t (t >= +0): adding the comparison's 0 or 1 spares the
+     * branch, which a value's random fraction mispredicts half the time. */
+    t += (double)(a - t >= 0.5);
     return __builtin_copysign(t, x);
 }
 
