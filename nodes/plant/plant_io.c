@@ -60,6 +60,41 @@ static int take_ack(plant_io_t *io, const struct can_frame *f, uint32_t *ack_tic
     return -1;
 }
 
+/* The four inputs whose statuses the plant's step reads, in the order they are polled. */
+static const size_t polled_rx[4] = { ECBS_PLANT_RX_EBC_BRAKE_CMD, ECBS_PLANT_RX_EBC_REAR_MOTOR_LIMIT,
+                                     ECBS_PLANT_RX_GEN_POWER_STAGE_CMD, ECBS_PLANT_RX_BMS_PACK_SWITCH_CMD };
+
+static rx_status_t *polled_status(plant_in_t *in, size_t k)
+{
+    switch (k) {
+    case 0:
+        return &in->brake_status;
+    case 1:
+        return &in->rear_status;
+    case 2:
+        return &in->gen_cmd_status;
+    default:
+        return &in->switch_status;
+    }
+}
+
+/*
+ * The four inputs' statuses after a frame at @now_us that node_rx_frame() returned @index for. When all four
+ * were polled at this very time already (the tick's poll, then the nodes' frames at its time), only the
+ * frame's own input can have changed: a frame changes only its message's receiver (a refused frame's index
+ * is not known: all four then), and a second poll at one time finds what the first left.
+ */
+static void poll_after_frame(plant_io_t *io, int index, uint64_t now_us)
+{
+    if (!io->polled || io->polled_us != now_us || index < 0) {
+        plant_io_poll(io, now_us);
+        return;
+    }
+    for (size_t k = 0; k < 4; k++)
+        if (polled_rx[k] == (size_t)index)
+            *polled_status(&io->in, k) = node_rx_poll(&io->rx, polled_rx[k], now_us);
+}
+
 int plant_io_rx(plant_io_t *io, const struct can_frame *f, uint64_t now_us, uint32_t *ack_tick)
 {
     ecbs_plant_rx_phys_t p;
@@ -68,7 +103,9 @@ int plant_io_rx(plant_io_t *io, const struct can_frame *f, uint64_t now_us, uint
     if (node >= 0 || f->can_id == ECBS_EBC_ACK_FRAME_ID || f->can_id == ECBS_GEN_ACK_FRAME_ID ||
         f->can_id == ECBS_BMS_ACK_FRAME_ID)
         return node;
-    switch (node_rx_frame(&io->rx, f, now_us, &p)) {
+    const int index = node_rx_frame(&io->rx, f, now_us, &p);
+
+    switch (index) {
     case ECBS_PLANT_RX_EBC_BRAKE_CMD:
         io->in.hyd_force_req_N = p.ebc_brake_cmd.force_hydraulic_req_N;
         io->in.brake_fault = p.ebc_brake_cmd.mode == ECBS_EBC_BRAKE_CMD_MODE_FAULT;
@@ -117,16 +154,16 @@ int plant_io_rx(plant_io_t *io, const struct can_frame *f, uint64_t now_us, uint
     default: /* not ours, refused (counted in io->rx), or nothing the plant needs */
         break;
     }
-    plant_io_poll(io, now_us);
+    poll_after_frame(io, index, now_us);
     return -1;
 }
 
 void plant_io_poll(plant_io_t *io, uint64_t now_us)
 {
-    io->in.brake_status = node_rx_poll(&io->rx, ECBS_PLANT_RX_EBC_BRAKE_CMD, now_us);
-    io->in.rear_status = node_rx_poll(&io->rx, ECBS_PLANT_RX_EBC_REAR_MOTOR_LIMIT, now_us);
-    io->in.gen_cmd_status = node_rx_poll(&io->rx, ECBS_PLANT_RX_GEN_POWER_STAGE_CMD, now_us);
-    io->in.switch_status = node_rx_poll(&io->rx, ECBS_PLANT_RX_BMS_PACK_SWITCH_CMD, now_us);
+    io->polled = true;
+    io->polled_us = now_us;
+    for (size_t k = 0; k < 4; k++)
+        *polled_status(&io->in, k) = node_rx_poll(&io->rx, polled_rx[k], now_us);
 }
 
 /* The physical values of sensor frame @which from the outputs of plant_io_tx(). */

@@ -16,6 +16,7 @@
 #ifndef ECBS_PLANT_IO_H
 #define ECBS_PLANT_IO_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include <linux/can.h>
@@ -40,6 +41,8 @@ typedef struct {
     int next_pack;              /* PLANT_PackSense alternates A, B */
     plant_in_t in;
     plant_obs_t obs;
+    bool polled; /* plant_io_poll() has run, last at polled_us */
+    uint64_t polled_us;
 } plant_io_t;
 
 /* plant_io_init() - Return: 0, or -errno if the DBC lacks a message the plant needs. */

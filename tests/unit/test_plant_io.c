@@ -136,11 +136,74 @@ static void test_commands_and_acks(void **state)
     assert_int_equal(io.in.brake_status, RX_TIMEOUT);
 }
 
+/*
+ * Cases: plant_io_rx() polls only the frame's own input when all four were polled at that time already; a
+ * twin polling all four after every frame (as plant_io_rx() did before) ends every step with the same
+ * statuses and counters, over 200 000 random steps: the four commands and a sensor frame the plant does not
+ * need, corrupted at random (CRC, length, a foreign identifier), times that stay, step by a few ms or jump
+ * past every timeout, and tick polls between them.
+ */
+static void test_poll_after_frame_as_full_poll(void **state)
+{
+    static const uint32_t ids[] = { ECBS_EBC_BRAKE_CMD_FRAME_ID, ECBS_EBC_REAR_MOTOR_LIMIT_FRAME_ID,
+                                    ECBS_GEN_POWER_STAGE_CMD_FRAME_ID, ECBS_BMS_PACK_SWITCH_CMD_FRAME_ID,
+                                    ECBS_GEN_STATUS_FRAME_ID };
+    enum { N_IDS = sizeof ids / sizeof ids[0] };
+    plant_io_t fast, full;
+    msg_tx_t tx[N_IDS];
+    uint64_t raw[64] = { 0 };
+    uint64_t now_us = 0;
+    uint32_t x = 0x1234567u, tick;
+
+    (void)state;
+    assert_int_equal(plant_io_init(&fast, 0), 0);
+    assert_int_equal(plant_io_init(&full, 0), 0);
+    for (size_t i = 0; i < N_IDS; i++)
+        assert_int_equal(msg_tx_init(&tx[i], ids[i]), 0);
+    for (int step = 0; step < 200000; step++) {
+        x = x * 1103515245u + 12345u;
+        const unsigned r = x >> 8;
+
+        if (r % 100 < 20)
+            now_us += 1000u * (r % 7); /* a few ms on, or the same time */
+        else if (r % 100 == 20)
+            now_us += 200000u; /* past every timeout */
+        if (r % 100 < 10) {
+            plant_io_poll(&fast, now_us);
+            plant_io_poll(&full, now_us);
+            continue;
+        }
+        struct can_frame f;
+        const size_t k = (r >> 7) % N_IDS;
+
+        memset(raw, (int)(r >> 12) & 0x01, sizeof raw);
+        assert_int_equal(msg_tx_frame(&tx[k], raw, &f), 0);
+        if ((r >> 16) % 16 == 0)
+            f.data[0] ^= 0x5A; /* wrong CRC */
+        else if ((r >> 16) % 16 == 1)
+            f.len--; /* wrong length */
+        else if ((r >> 16) % 16 == 2)
+            f.can_id = 0x555; /* foreign */
+        else if ((r >> 16) % 16 == 3)
+            tx[k].e2e.counter = (uint8_t)((tx[k].e2e.counter + 3u) % 15u); /* lost frames next */
+        plant_io_rx(&fast, &f, now_us, &tick);
+        plant_io_rx(&full, &f, now_us, &tick);
+        plant_io_poll(&full, now_us);
+        assert_int_equal(fast.in.brake_status, full.in.brake_status);
+        assert_int_equal(fast.in.rear_status, full.in.rear_status);
+        assert_int_equal(fast.in.gen_cmd_status, full.in.gen_cmd_status);
+        assert_int_equal(fast.in.switch_status, full.in.switch_status);
+        assert_int_equal(node_rx_errors(&fast.rx), node_rx_errors(&full.rx));
+        assert_int_equal(fast.rx.rejected, full.rx.rejected);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sensor_frames),
         cmocka_unit_test(test_commands_and_acks),
+        cmocka_unit_test(test_poll_after_frame_as_full_poll),
     };
 
     return cmocka_run_group_tests_name("plant_io", tests, NULL, NULL);
