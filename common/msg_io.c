@@ -59,7 +59,8 @@ int msg_rx_frame(msg_rx_t *m, const struct can_frame *f, uint64_t now_us, void *
         m->rejected++;
         return -EBADMSG;
     }
-    if (info->unpack(msg, f->data, f->len) != 0) {
+    /* The 8-byte form: the length was checked above (a short frame is refused and counted there). */
+    if (info->unpack8(msg, f->data) != 0) {
         m->rejected++;
         return -EINVAL;
     }
@@ -121,7 +122,7 @@ int msg_tx_frame(msg_tx_t *m, const void *msg, struct can_frame *f)
     memset(f, 0, sizeof(*f));
     f->can_id = info->frame_id;
     f->len = info->length;
-    if (info->pack(f->data, msg, sizeof(f->data)) != (int)info->length)
+    if (info->pack8(f->data, msg) != (int)info->length) /* all 8 bytes: 0 past the length */
         return -EINVAL;
     if (info->e2e && e2e_protect(&m->cfg, &m->e2e, f->data, f->len) != 0)
         return -EINVAL;

@@ -50,7 +50,7 @@ static int take_ack(plant_io_t *io, const struct can_frame *f, uint32_t *ack_tic
     for (int n = 0; n < PLANT_NODES; n++) {
         if (f->can_id != ack_ids[n])
             continue;
-        if (f->len != ECBS_EBC_ACK_LENGTH || ecbs_ebc_ack_unpack(&m, f->data, f->len) != 0) {
+        if (f->len != ECBS_EBC_ACK_LENGTH || ecbs_ebc_ack_unpack8(&m, f->data) != 0) {
             io->rx.rejected++;
             return -1;
         }

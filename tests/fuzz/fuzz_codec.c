@@ -5,7 +5,9 @@
  * Input byte 0 picks a message (over both tables), the rest is the frame,
  * any length. For each: unpack -> pack -> unpack must give the same frame
  * bytes on the second pack (the fixed point), a frame shorter than the DLC
- * must be refused, and pack must never write past the DLC.
+ * must be refused, and pack must never write past the DLC. The 8-byte form
+ * (pack8/unpack8) on the frame padded to 8 bytes must give what the checked
+ * form gives, and 0 past the DLC.
  */
 #include <stddef.h>
 #include <stdint.h>
@@ -21,6 +23,8 @@ typedef struct {
     uint8_t length;
     int (*pack)(uint8_t *dst_p, const void *src_p, size_t size);
     int (*unpack)(void *dst_p, const uint8_t *src_p, size_t size);
+    int (*pack8)(uint8_t dst_p[static 8], const void *src_p);
+    int (*unpack8)(void *dst_p, const uint8_t src_p[static 8]);
     size_t struct_size;
 } entry_t;
 
@@ -33,15 +37,44 @@ static entry_t pick(uint8_t sel)
         e.length = ecbs_msg_table[i].length;
         e.pack = ecbs_msg_table[i].pack;
         e.unpack = ecbs_msg_table[i].unpack;
+        e.pack8 = ecbs_msg_table[i].pack8;
+        e.unpack8 = ecbs_msg_table[i].unpack8;
         e.struct_size = ecbs_msg_table[i].struct_size;
     } else {
         i -= ecbs_msg_count;
         e.length = tl_msg_table[i].length;
         e.pack = tl_msg_table[i].pack;
         e.unpack = tl_msg_table[i].unpack;
+        e.pack8 = tl_msg_table[i].pack8;
+        e.unpack8 = tl_msg_table[i].unpack8;
         e.struct_size = tl_msg_table[i].struct_size;
     }
     return e;
+}
+
+/* The 8-byte form on @f (at least LENGTH bytes, whose unpack returned @rc into @a): unpack8 of the frame
+ * padded to 8 bytes (the padding from @f when it has more) returns @rc and, when 0, pack8 of its struct
+ * writes pack's bytes of @a and 0 past LENGTH. */
+static int whole_form_differs(const entry_t *e, const uint8_t *f, size_t len, int rc, const void *a)
+{
+    uint8_t buf[8] = { 0 };
+    void *c = calloc(1, e->struct_size);
+    int bad;
+
+    if (c == NULL)
+        abort();
+    memcpy(buf, f, len < 8 ? len : 8);
+    bad = e->unpack8(c, buf) != rc;
+    if (!bad && rc == 0) {
+        uint8_t p8[8], p[8];
+
+        bad = e->pack8(p8, c) != (int)e->length || e->pack(p, a, e->length) != (int)e->length ||
+              memcmp(p, p8, e->length) != 0;
+        for (size_t i = e->length; i < 8 && !bad; i++)
+            bad = p8[i] != 0;
+    }
+    free(c);
+    return bad;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -78,6 +111,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (rc != -22) {
         abort(); /* only -EINVAL is documented */
     }
+    if (len >= e.length && whole_form_differs(&e, f, len, rc, a))
+        abort();
     free(a);
     free(b);
     free(f);

@@ -102,6 +102,8 @@ typedef struct {
     size_t struct_size;
     int (*pack)(uint8_t *dst_p, const void *src_p, size_t size);
     int (*unpack)(void *dst_p, const uint8_t *src_p, size_t size);
+    int (*pack8)(uint8_t dst_p[static 8], const void *src_p);
+    int (*unpack8)(void *dst_p, const uint8_t src_p[static 8]);
     size_t first_signal, signal_count;
     uint32_t frame_id;
     bool is_extended;
@@ -128,6 +130,8 @@ typedef struct {
         (dst)->struct_size = (src)->struct_size;   \
         (dst)->pack = (src)->pack;                 \
         (dst)->unpack = (src)->unpack;             \
+        (dst)->pack8 = (src)->pack8;               \
+        (dst)->unpack8 = (src)->unpack8;           \
         (dst)->first_signal = (src)->first_signal; \
         (dst)->signal_count = (src)->signal_count; \
         (dst)->frame_id = (src)->frame_id;         \
@@ -688,6 +692,82 @@ static void test_cross_check(void **state)
     cross_check(true, "tests/dbc/test_layouts.dbc");
 }
 
+/* Every field of message @m in @a equals that in @b. */
+static void assert_fields_equal(bool tl, const msg_view_t *m, const unsigned char *a, const unsigned char *b)
+{
+    for (size_t j = 0; j < m->signal_count; j++) {
+        sig_view_t sv;
+        get_sig(tl, m->first_signal + j, &sv);
+        if (field_get(a, sv.field_size, sv.is_signed, sv.field_offset) !=
+            field_get(b, sv.field_size, sv.is_signed, sv.field_offset))
+            fail_msg("%s.%s: the 8-byte form differs from the checked one", m->name, sv.name);
+    }
+}
+
+/* The 8-byte form against the checked one on message @k: 300 random buffers (bytes past the length
+ * random too), each unpacked by both, the fields packed back by both. */
+static void whole_form_check(bool tl, size_t k)
+{
+    msg_view_t mv;
+    get_msg(tl, k, &mv);
+    assert_true(mv.struct_size <= 256);
+    for (int it = 0; it < 300; it++) {
+        uint8_t f[8], g[8], h[8];
+        unsigned char a[256], b[256];
+        for (int i = 0; i < 8; i++)
+            f[i] = (uint8_t)rng();
+        memset(a, 0x5A, sizeof(a));
+        memset(b, 0xC3, sizeof(b));
+        int rc = mv.unpack(a, f, mv.length);
+        assert_int_equal(mv.unpack8(b, f), rc); /* 0, or -EINVAL for an unknown multiplexor value */
+        assert_fields_equal(tl, &mv, a, b);
+        if (rc != 0)
+            continue;
+        memset(g, 0xEE, sizeof(g));
+        memset(h, 0x77, sizeof(h));
+        assert_int_equal(mv.pack(g, a, mv.length), mv.length);
+        assert_int_equal(mv.pack8(h, a), mv.length);
+        assert_memory_equal(g, h, mv.length);
+        if (mv.length < 8) { /* pack8 writes the whole buffer: 0 past the length */
+            const uint8_t zero[8] = { 0 };
+            assert_memory_equal(h + mv.length, zero, 8u - mv.length);
+        }
+    }
+}
+
+/*
+ * The 8-byte form (pack8/unpack8, the nodes' path), every message of both
+ * modules (Intel word form, Motorola byte form, multiplexed, empty). Cases:
+ * unpack8 returns what unpack returns and sets the same fields, whatever the
+ * bytes past the length hold; pack8 writes unpack's bytes and 0 past the
+ * length; an unknown multiplexor value is refused by both forms, and pack8
+ * then leaves the buffer as it was.
+ */
+static void test_whole_buffer_form(void **state)
+{
+    (void)state;
+    for (size_t k = 0; k < ecbs_msg_count; k++)
+        whole_form_check(false, k);
+    for (size_t k = 0; k < tl_msg_count; k++)
+        whole_form_check(true, k);
+
+    /* the typed functions and the mux error path */
+    ecbs_plant_pack_sense_t ps = { .pack = 3 }, back;
+    uint8_t buf[8] = { 1, 2, 3, 4, 5, 6, 7, 8 }, was[8];
+    memcpy(was, buf, sizeof(buf));
+    assert_int_equal(ecbs_plant_pack_sense_pack8(buf, &ps), -EINVAL);
+    assert_memory_equal(buf, was, sizeof(buf));
+    ps.pack = ECBS_PLANT_PACK_SENSE_PACK_B;
+    ps.pack_b_voltage = 1234;
+    assert_int_equal(ecbs_plant_pack_sense_pack8(buf, &ps), ECBS_PLANT_PACK_SENSE_LENGTH);
+    assert_int_equal(buf[7], 0);
+    assert_int_equal(ecbs_plant_pack_sense_unpack8(&back, buf), 0);
+    assert_int_equal(back.pack_b_voltage, 1234);
+    assert_int_equal(back.pack_a_voltage, 0);
+    buf[1] = (uint8_t)(buf[1] | 0x30); /* the multiplexor (bits 12..13) to 3: undefined */
+    assert_int_equal(ecbs_plant_pack_sense_unpack8(&back, buf), -EINVAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -701,6 +781,7 @@ int main(void)
         cmocka_unit_test(test_scaling),
         cmocka_unit_test(test_msg_table),
         cmocka_unit_test(test_cross_check),
+        cmocka_unit_test(test_whole_buffer_form),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

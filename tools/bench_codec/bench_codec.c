@@ -15,6 +15,11 @@
  *             written by hand. The reference to beat: "gen/shift" <= 1
  *   table     the same with the shifts in a table filled from the DBC at
  *             start-up and applied in a loop (run-time shifts)
+ *   gen       the generated codec as the nodes call it: the table's 8-byte
+ *             form (pack8/unpack8: the whole data[8], no pointer or size
+ *             checks; the receive path checks the frame's length)
+ *   checked   the generated checked API: the table's pack/unpack (NULL and
+ *             size checks, exactly LENGTH bytes loaded and stored)
  *
  * Frames are random bytes with the multiplexor (PLANT_PackSense, BMS_Energy)
  * set to a value the DBC defines, so the multiplexed messages time their
@@ -91,6 +96,7 @@ typedef struct {
     uint64_t sm_raw[64];
 } job_t;
 
+/* The generated codec as the nodes call it (common/msg_io.c): the table's 8-byte form. */
 static void run_gen(job_t *j)
 {
     uint8_t f[8];
@@ -98,6 +104,22 @@ static void run_gen(job_t *j)
 
     for (int i = 0; i < ITER; i++) {
         const uint8_t *in = j->frames[i % N_FRAMES]; /* changing input each round */
+        j->gen->unpack8(j->st, in);
+        j->gen->pack8(f, j->st);
+        acc += f[1];
+    }
+    sink += acc;
+}
+
+/* The generated codec's checked API (pointers and size checked, exactly LENGTH bytes moved): the table's
+ * pack/unpack, what the nodes called before the 8-byte form. */
+static void run_gen_checked(job_t *j)
+{
+    uint8_t f[8];
+    uint32_t acc = 0;
+
+    for (int i = 0; i < ITER; i++) {
+        const uint8_t *in = j->frames[i % N_FRAMES];
         j->gen->unpack(j->st, in, j->gen->length);
         j->gen->pack(f, j->st, sizeof f);
         acc += f[1];
@@ -254,10 +276,10 @@ static int setup_frame(job_t *j, uint32_t *x)
 }
 
 /*
- * The five codecs take turns within each run, so a burst of load from other
+ * The six codecs take turns within each run, so a burst of load from other
  * processes hits all of them alike; out[k] = median ns per pair of fns[k].
  */
-#define N_CODECS 5
+#define N_CODECS 6
 static void time_medians(void (*const fns[N_CODECS])(job_t *), job_t *j, double out[N_CODECS])
 {
     double t[N_CODECS][RUNS];
@@ -302,7 +324,8 @@ static double time_e2e(void)
 /* The figures as JSON: per message ns per pack + unpack of each codec and gen / shift. Return: 0, 1 if
  * unwritable. */
 static int write_json(const char *const *names, size_t n, const double *mem, const double *tab,
-                      const double *sm, const double *gen, const double *dbc, double e2e_ns)
+                      const double *sm, const double *gen, const double *chk, const double *dbc,
+                      double e2e_ns)
 {
     const char *dir = getenv("ECBS_BENCH_OUT");
     char path[4096];
@@ -321,8 +344,10 @@ static int write_json(const char *const *names, size_t n, const double *mem, con
     for (size_t i = 0; i < n; i++)
         fprintf(f,
                 "    {\"name\": \"%s\", \"memcpy\": %.2f, \"table\": %.2f, \"shift\": %.2f, \"gen\": %.2f, "
-                "\"dbc\": %.1f, \"gen_over_shift\": %.3f}%s\n",
-                names[i], mem[i], tab[i], sm[i], gen[i], dbc[i], gen[i] / sm[i], i + 1 < n ? "," : "");
+                "\"gen_checked\": %.2f, \"dbc\": %.1f, \"gen_over_shift\": %.3f, \"gen_checked_over_shift\": "
+                "%.3f}%s\n",
+                names[i], mem[i], tab[i], sm[i], gen[i], chk[i], dbc[i], gen[i] / sm[i], chk[i] / sm[i],
+                i + 1 < n ? "," : "");
     fprintf(f, "  ],\n  \"e2e_protect_check_ns\": %.1f\n}\n", e2e_ns);
     if (fclose(f) != 0) {
         perror(path);
@@ -334,7 +359,7 @@ static int write_json(const char *const *names, size_t n, const double *mem, con
 int main(int argc, char **argv)
 {
     const char *path = argc > 1 ? argv[1] : "dbc/ecbs.dbc";
-    double gen_all[64], dbc_all[64], mem_all[64], sm_all[64], tab_all[64];
+    double gen_all[64], chk_all[64], dbc_all[64], mem_all[64], sm_all[64], tab_all[64];
     const char *names[64];
     size_t n = 0;
     dbc_t *dbc = NULL;
@@ -349,8 +374,8 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("pack+unpack, ns per message (median of %d runs x %d pairs)\n", RUNS, ITER);
-    printf("%-22s %8s %8s %8s %8s %8s %11s %9s %9s\n", "message", "memcpy", "table", "shift", "gen", "dbc",
-           "gen/memcpy", "gen/shift", "dbc/gen");
+    printf("%-22s %8s %8s %8s %8s %8s %8s %11s %9s %9s %9s\n", "message", "memcpy", "table", "shift", "gen",
+           "checked", "dbc", "gen/memcpy", "gen/shift", "chk/shift", "dbc/gen");
     for (size_t i = 0; i < ecbs_msg_count && n < 64; i++) {
         memset(&j, 0, sizeof j);
         j.gen = &ecbs_msg_table[i];
@@ -366,8 +391,8 @@ int main(int argc, char **argv)
             continue;
         }
         {
-            static void (*const fns[N_CODECS])(job_t *) = { run_memcpy, run_shift, run_ref, run_gen,
-                                                            run_dbc };
+            static void (*const fns[N_CODECS])(job_t *) = { run_memcpy, run_shift, run_ref,
+                                                            run_gen,    run_dbc,   run_gen_checked };
             double t[N_CODECS];
             time_medians(fns, &j, t);
             mem_all[n] = t[0];
@@ -375,27 +400,30 @@ int main(int argc, char **argv)
             sm_all[n] = t[2];
             gen_all[n] = t[3];
             dbc_all[n] = t[4];
+            chk_all[n] = t[5];
         }
         names[n] = j.gen->name;
-        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", j.gen->name, mem_all[n],
-               tab_all[n], sm_all[n], gen_all[n], dbc_all[n], gen_all[n] / mem_all[n], gen_all[n] / sm_all[n],
-               dbc_all[n] / gen_all[n]);
+        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.2f %9.1f\n", j.gen->name,
+               mem_all[n], tab_all[n], sm_all[n], gen_all[n], chk_all[n], dbc_all[n], gen_all[n] / mem_all[n],
+               gen_all[n] / sm_all[n], chk_all[n] / sm_all[n], dbc_all[n] / gen_all[n]);
         n++;
     }
     double e2e_ns = time_e2e();
-    int rc =
-        write_json(names, n, mem_all, tab_all, sm_all, gen_all, dbc_all, e2e_ns); /* before median() sorts */
+    int rc = write_json(names, n, mem_all, tab_all, sm_all, gen_all, chk_all, dbc_all,
+                        e2e_ns); /* before median() sorts */
     if (n > 0) {
-        double ratio[64];
+        double ratio[64], ratio_chk[64];
 
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = 0; i < n; i++) {
             ratio[i] = gen_all[i] / sm_all[i];
-        double r = median(ratio, n); /* before the medians below sort their arrays */
+            ratio_chk[i] = chk_all[i] / sm_all[i];
+        }
+        double r = median(ratio, n), rc_chk = median(ratio_chk, n); /* before the medians below sort */
         double g = median(gen_all, n), d = median(dbc_all, n), m = median(mem_all, n), sm = median(sm_all, n);
-        double tb = median(tab_all, n);
-        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.1f\n", "median over messages", m, tb, sm,
-               g, d, g / m, g / sm, d / g);
-        printf("median over messages of gen/shift: %.2f\n", r);
+        double tb = median(tab_all, n), c = median(chk_all, n);
+        printf("%-22s %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %11.1f %9.2f %9.2f %9.1f\n", "median over messages",
+               m, tb, sm, g, c, d, g / m, g / sm, c / sm, d / g);
+        printf("median over messages of gen/shift: %.2f (checked/shift: %.2f)\n", r, rc_chk);
     }
     printf("e2e_protect + e2e_check (8 bytes): %.1f ns per frame\n", e2e_ns);
     dbc_free(dbc);

@@ -595,6 +595,16 @@ static void emit_header(gen_t *g, out_t *o)
         emit(o, "/* Unpacks a frame of size bytes; returns 0, or -EINVAL (shorter than %s_LENGTH%s). */\n",
              mi->macro, m->multiplexor != NULL ? ", unknown multiplexor value" : "");
         emit(o, "int %s_unpack(%s_t *dst_p, const uint8_t *src_p, size_t size);\n", mi->func, mi->func);
+        emit(
+            o,
+            "/* The 8-byte form, on a classical CAN frame's whole data[8]: no NULL or size checks (non-NULL\n"
+            " * pointers, 8 bytes). Pack writes all 8 bytes (0 past %s_LENGTH) and returns %s_LENGTH%s;\n"
+            " * unpack reads all 8 and returns 0%s. Unpack does not check the frame's length: its\n"
+            " * caller refuses a frame whose length is not %s_LENGTH first. */\n",
+            mi->macro, mi->macro, m->multiplexor != NULL ? " or -EINVAL (unknown multiplexor value)" : "",
+            m->multiplexor != NULL ? " or -EINVAL (unknown multiplexor value)" : "", mi->macro);
+        emit(o, "int %s_pack8(uint8_t dst_p[static 8], const %s_t *src_p);\n", mi->func, mi->func);
+        emit(o, "int %s_unpack8(%s_t *dst_p, const uint8_t src_p[static 8]);\n", mi->func, mi->func);
         emit(o, "/* Sets every raw field to 0. */\n");
         emit(o, "void %s_init(%s_t *msg_p);\n", mi->func, mi->func);
         for (size_t i = 0; i < m->signal_count; i++) {
@@ -629,30 +639,34 @@ static void emit_header(gen_t *g, out_t *o)
     emit(o, "/* ---------------------------------------------------------------------------\n");
     emit(o, " * Tables: one entry per message, in DBC order, and one per signal. The generic\n"
             " * pack/unpack take a pointer to the message's struct (struct_size bytes).\n */\n");
-    emit(o,
-         "typedef struct {\n"
-         "    uint32_t frame_id;\n"
-         "    bool is_extended;\n"
-         "    uint8_t length;\n"
-         "    uint32_t cycle_time_ms;\n"
-         "    bool e2e;\n"
-         "    uint16_t e2e_data_id;\n"
-         "    uint8_t e2e_max_delta_counter;\n"
-         "    uint8_t e2e_timeout_cycles;\n"
-         "    const char *name;\n"
-         "    const char *sender;\n"
-         "    size_t struct_size;\n"
-         "    int (*pack)(uint8_t *dst_p, const void *src_p, size_t size);\n"
-         "    int (*unpack)(void *dst_p, const uint8_t *src_p, size_t size);\n"
-         "    size_t first_signal; /* index into %s_sig_table */\n"
-         "    size_t signal_count;\n"
-         "    size_t phys_size; /* sizeof the message's _phys_t */\n"
-         "    int (*to_phys)(const void *raw, void *phys);\n"
-         "    void (*from_phys)(const void *phys, void *raw);\n"
-         "    uint8_t e2e_max_errors;    /* E2EMaxErrors: failed frames tolerated per window */\n"
-         "    uint8_t e2e_window_cycles; /* E2EWindowCycles: that window, in frames */\n"
-         "} %s_msg_info_t;\n\n",
-         p, p);
+    emit(
+        o,
+        "typedef struct {\n"
+        "    uint32_t frame_id;\n"
+        "    bool is_extended;\n"
+        "    uint8_t length;\n"
+        "    uint32_t cycle_time_ms;\n"
+        "    bool e2e;\n"
+        "    uint16_t e2e_data_id;\n"
+        "    uint8_t e2e_max_delta_counter;\n"
+        "    uint8_t e2e_timeout_cycles;\n"
+        "    const char *name;\n"
+        "    const char *sender;\n"
+        "    size_t struct_size;\n"
+        "    int (*pack)(uint8_t *dst_p, const void *src_p, size_t size);\n"
+        "    int (*unpack)(void *dst_p, const uint8_t *src_p, size_t size);\n"
+        "    /* the 8-byte form, as the typed _pack8() and _unpack8(): the nodes' receive and send paths */\n"
+        "    int (*pack8)(uint8_t dst_p[static 8], const void *src_p);\n"
+        "    int (*unpack8)(void *dst_p, const uint8_t src_p[static 8]);\n"
+        "    size_t first_signal; /* index into %s_sig_table */\n"
+        "    size_t signal_count;\n"
+        "    size_t phys_size; /* sizeof the message's _phys_t */\n"
+        "    int (*to_phys)(const void *raw, void *phys);\n"
+        "    void (*from_phys)(const void *phys, void *raw);\n"
+        "    uint8_t e2e_max_errors;    /* E2EMaxErrors: failed frames tolerated per window */\n"
+        "    uint8_t e2e_window_cycles; /* E2EWindowCycles: that window, in frames */\n"
+        "} %s_msg_info_t;\n\n",
+        p, p);
     emit(o,
          "typedef struct {\n"
          "    size_t msg_index; /* into %s_msg_table */\n"
@@ -761,7 +775,9 @@ static void emit_pack_signal_word(out_t *o, const sig_info_t *si, const char *in
 /*
  * Unpack reads an unsigned signal that starts on a byte boundary past byte 0 straight from the frame: one
  * load of its 1, 2 or 4 bytes (within the DLC), masked, instead of a copy of the word, a shift and a mask.
- * Returns that load's width in bytes, or 0 when the signal is taken from the word.
+ * Returns that load's width in bytes, or 0 when the signal is taken from the word. @dlc: the bytes unpack
+ * may read; 0 for none, in the 8-byte form: there the word holds the whole buffer in one load and every
+ * signal is taken from it, which measured faster than the extra loads (docs/BENCH.md).
  */
 static unsigned narrow_load_bytes(const dbc_signal_t *s, unsigned dlc)
 {
@@ -772,11 +788,12 @@ static unsigned narrow_load_bytes(const dbc_signal_t *s, unsigned dlc)
     return n;
 }
 
-/* Whether unpack takes any signal of @m from the word (else it loads none). */
-static bool unpack_uses_word(const dbc_message_t *m)
+/* Whether unpack (narrow loads within @width bytes) takes any signal of @m from the word (else it loads
+ * none). */
+static bool unpack_uses_word(const dbc_message_t *m, unsigned width)
 {
     for (size_t i = 0; i < m->signal_count; i++)
-        if (narrow_load_bytes(&m->signals[i], m->dlc) == 0)
+        if (narrow_load_bytes(&m->signals[i], width) == 0)
             return true;
     return false;
 }
@@ -812,7 +829,7 @@ static void emit_word_store(out_t *o, unsigned dlc)
 }
 
 /* Emits the statements for the signals of one group: plain (group -1) or m<value>. */
-static void emit_group(out_t *o, const msg_info_t *mi, bool pack, bool muxed, uint32_t value,
+static void emit_group(out_t *o, const msg_info_t *mi, bool pack, bool muxed, uint32_t value, unsigned width,
                        const char *indent)
 {
     for (size_t i = 0; i < mi->msg->signal_count; i++) {
@@ -825,7 +842,7 @@ static void emit_group(out_t *o, const msg_info_t *mi, bool pack, bool muxed, ui
             if (pack)
                 emit_pack_signal_word(o, &mi->sigs[i], indent);
             else
-                emit_unpack_signal_word(o, &mi->sigs[i], mi->msg->dlc, indent);
+                emit_unpack_signal_word(o, &mi->sigs[i], width, indent);
         } else if (pack)
             emit_pack_signal(o, &mi->sigs[i], indent);
         else
@@ -889,22 +906,42 @@ static void emit_zero_groups(out_t *o, const msg_info_t *mi, bool all, uint32_t 
     }
 }
 
-/* The body of pack, named @local_pack_body; the typed and the table's function both inline it. */
+/*
+ * The 8-byte form (@whole, named @local_pack8_body/@local_unpack8_body) works on the whole payload buffer of
+ * a classical CAN frame: it loads and stores all 8 bytes, has no size argument and no pointer checks (its
+ * callers pass a frame's data[8]), and leaves the frame-length check to the receive path, which knows the
+ * length before it decodes. Pack zeroes the bytes past LENGTH. A message without the word form wraps the
+ * checked body.
+ */
+/* The body of pack, named @local_pack_body (@local_pack8_body); the typed and the table's function both
+ * inline it. */
 static void emit_pack_body(out_t *o, const msg_info_t *mi, const char *local, const uint32_t *vals, size_t nv,
-                           const sig_info_t *mux)
+                           const sig_info_t *mux, bool whole)
 {
     const dbc_message_t *m = mi->msg;
     bool has_sigs = m->signal_count > 0, word = has_sigs && word_form(m), muxed = mux != NULL && nv > 0;
 
-    emit(o, "CODEC_BODY int %s_pack_body(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n", local,
-         mi->func);
+    if (whole) {
+        emit(o, "CODEC_BODY int %s_pack8_body(uint8_t *dst_p, const %s_t *src_p)\n{\n", local, mi->func);
+        if (!word) {
+            emit(o, "    int n = %s_pack_body(dst_p, src_p, 8u);\n\n", local);
+            if (m->dlc < 8)
+                emit(o, "    if (n >= 0)\n        memset(dst_p + %u, 0, %uu);\n", (unsigned)m->dlc,
+                     8u - (unsigned)m->dlc);
+            emit(o, "    return n;\n}\n\n");
+            return;
+        }
+    } else {
+        emit(o, "CODEC_BODY int %s_pack_body(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n", local,
+             mi->func);
+    }
     if (word)
         emit(o, "    uint64_t w = 0;\n\n");
     else if (has_sigs)
         emit(o, "    uint64_t u;\n\n");
-    if (word)
+    if (word && !whole)
         emit_word_check(o, true, m->dlc);
-    else
+    else if (!word)
         emit_size_check(o, m->dlc);
     /* The byte form writes dst_p as it goes, so it checks the multiplexor first; the word form stores
      * once at the end, and its one switch both checks and packs. */
@@ -916,55 +953,66 @@ static void emit_pack_body(out_t *o, const msg_info_t *mi, const char *local, co
     }
     if (!word)
         emit(o, "    memset(dst_p, 0, %uu);\n", (unsigned)m->dlc);
-    emit_group(o, mi, true, false, 0, "    ");
+    emit_group(o, mi, true, false, 0, m->dlc, "    ");
     if (muxed) {
         emit(o, "    switch (src_p->%s) {\n", mux->field);
         for (size_t v = 0; v < nv; v++) {
             emit(o, "    case %u:\n", (unsigned)vals[v]);
-            emit_group(o, mi, true, true, vals[v], "        ");
+            emit_group(o, mi, true, true, vals[v], m->dlc, "        ");
             emit(o, "        break;\n");
         }
         emit(o, "    default:\n        %s\n    }\n", word ? "return -EINVAL;" : "break;");
     }
-    if (word) {
+    if (word && !whole)
         emit_word_check(o, false, m->dlc);
-        emit_word_store(o, m->dlc);
-    }
+    if (word)
+        emit_word_store(o, whole ? 8u : m->dlc);
     emit(o, "    return %u;\n}\n\n", (unsigned)m->dlc);
 }
 
-/* The body of unpack, named @local_unpack_body. Every field is written once: the frame's signals, 0 for
- * the other multiplex groups' fields (no memset of the struct first). */
+/* The body of unpack, named @local_unpack_body (@local_unpack8_body). Every field is written once: the
+ * frame's signals, 0 for the other multiplex groups' fields (no memset of the struct first). */
 static void emit_unpack_body(out_t *o, const msg_info_t *mi, const char *local, const uint32_t *vals,
-                             size_t nv, const sig_info_t *mux)
+                             size_t nv, const sig_info_t *mux, bool whole)
 {
     const dbc_message_t *m = mi->msg;
     bool has_sigs = m->signal_count > 0, word = has_sigs && word_form(m), muxed = mux != NULL && nv > 0;
+    unsigned width = whole ? 0u : m->dlc; /* the bytes narrow loads may read: none in the 8-byte form */
 
-    emit(o, "CODEC_BODY int %s_unpack_body(%s_t *dst_p, const uint8_t *src_p, size_t size)\n{\n", local,
-         mi->func);
-    bool uses_word = word && unpack_uses_word(m);
+    if (whole) {
+        emit(o, "CODEC_BODY int %s_unpack8_body(%s_t *dst_p, const uint8_t *src_p)\n{\n", local, mi->func);
+        if (!word) {
+            emit(o, "    return %s_unpack_body(dst_p, src_p, 8u);\n}\n\n", local);
+            return;
+        }
+    } else {
+        emit(o, "CODEC_BODY int %s_unpack_body(%s_t *dst_p, const uint8_t *src_p, size_t size)\n{\n", local,
+             mi->func);
+    }
+    bool uses_word = word && unpack_uses_word(m, width);
 
     if (uses_word)
         emit(o, "    uint64_t w;\n\n");
     else if (has_sigs && !word)
         emit(o, "    uint64_t u;\n\n");
     if (word) {
-        emit_word_check(o, true, m->dlc);
+        if (!whole)
+            emit_word_check(o, true, m->dlc);
         if (uses_word)
-            emit_word_load(o, m->dlc);
-        emit_word_check(o, false, m->dlc);
+            emit_word_load(o, whole ? 8u : m->dlc);
+        if (!whole)
+            emit_word_check(o, false, m->dlc);
     } else {
         emit_size_check(o, m->dlc);
     }
     if (!has_sigs)
         emit(o, "    memset(dst_p, 0, sizeof(*dst_p));\n");
-    emit_group(o, mi, false, false, 0, "    ");
+    emit_group(o, mi, false, false, 0, width, "    ");
     if (muxed) {
         emit(o, "    switch (dst_p->%s) {\n", mux->field);
         for (size_t v = 0; v < nv; v++) {
             emit(o, "    case %u:\n", (unsigned)vals[v]);
-            emit_group(o, mi, false, true, vals[v], "        ");
+            emit_group(o, mi, false, true, vals[v], width, "        ");
             emit_zero_groups(o, mi, false, vals[v], "        ");
             emit(o, "        break;\n");
         }
@@ -989,8 +1037,10 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
     const char *local = mi->func + strlen(g->pfx.snake) + 1;
 
     emit(o, "/* %s */\n\n", m->name);
-    emit_pack_body(o, mi, local, vals, nv, mux);
-    emit_unpack_body(o, mi, local, vals, nv, mux);
+    for (int whole = 0; whole <= 1; whole++) {
+        emit_pack_body(o, mi, local, vals, nv, mux, whole);
+        emit_unpack_body(o, mi, local, vals, nv, mux, whole);
+    }
     emit(o,
          "int %s_pack(uint8_t *dst_p, const %s_t *src_p, size_t size)\n{\n"
          "    return %s_pack_body(dst_p, src_p, size);\n}\n\n",
@@ -1000,6 +1050,14 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
          "    return %s_unpack_body(dst_p, src_p, size);\n}\n\n",
          mi->func, mi->func, local);
 
+    emit(o,
+         "int %s_pack8(uint8_t dst_p[static 8], const %s_t *src_p)\n{\n"
+         "    return %s_pack8_body(dst_p, src_p);\n}\n\n",
+         mi->func, mi->func, local);
+    emit(o,
+         "int %s_unpack8(%s_t *dst_p, const uint8_t src_p[static 8])\n{\n"
+         "    return %s_unpack8_body(dst_p, src_p);\n}\n\n",
+         mi->func, mi->func, local);
     emit(o,
          "void %s_init(%s_t *msg_p)\n{\n    if (msg_p != NULL)\n        memset(msg_p, 0, "
          "sizeof(*msg_p));\n}\n\n",
@@ -1012,6 +1070,14 @@ static void emit_codec(gen_t *g, out_t *o, const msg_info_t *mi)
     emit(o,
          "CODEC_TABLE_FN int %s_unpack_any(void *dst_p, const uint8_t *src_p, size_t size)\n{\n"
          "    return %s_unpack_body(dst_p, src_p, size);\n}\n\n",
+         local, local);
+    emit(o,
+         "CODEC_TABLE_FN int %s_pack8_any(uint8_t dst_p[static 8], const void *src_p)\n{\n"
+         "    return %s_pack8_body(dst_p, src_p);\n}\n\n",
+         local, local);
+    emit(o,
+         "CODEC_TABLE_FN int %s_unpack8_any(void *dst_p, const uint8_t src_p[static 8])\n{\n"
+         "    return %s_unpack8_body(dst_p, src_p);\n}\n\n",
          local, local);
 
     for (size_t i = 0; i < m->signal_count; i++) {
@@ -1249,9 +1315,9 @@ static void emit_source(gen_t *g, out_t *o)
         emit(o, ", ");
         emit_c_string(o, m->sender);
         emit(o,
-             ",\n      sizeof(%s_t), %s_pack_any, %s_unpack_any, %zuu, %zuu,\n      sizeof(%s_phys_t), "
-             "%s_to_phys_any, %s_from_phys_any, %uu, %uu },\n",
-             mi->func, local, local, sig_index, m->signal_count, mi->func, local, local,
+             ",\n      sizeof(%s_t), %s_pack_any, %s_unpack_any, %s_pack8_any, %s_unpack8_any, %zuu, %zuu,\n"
+             "      sizeof(%s_phys_t), %s_to_phys_any, %s_from_phys_any, %uu, %uu },\n",
+             mi->func, local, local, local, local, sig_index, m->signal_count, mi->func, local, local,
              m->e2e ? (unsigned)m->e2e_max_errors : 0u, m->e2e ? (unsigned)m->e2e_window_cycles : 0u);
         sig_index += m->signal_count;
     }
