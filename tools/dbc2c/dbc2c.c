@@ -776,8 +776,7 @@ static void emit_pack_signal_word(out_t *o, const sig_info_t *si, const char *in
  * Unpack reads an unsigned signal that starts on a byte boundary past byte 0 straight from the frame: one
  * load of its 1, 2 or 4 bytes (within the DLC), masked, instead of a copy of the word, a shift and a mask.
  * Returns that load's width in bytes, or 0 when the signal is taken from the word. @dlc: the bytes unpack
- * may read; 0 for none, in the 8-byte form: there the word holds the whole buffer in one load and every
- * signal is taken from it, which measured faster than the extra loads (docs/BENCH.md).
+ * may read (LENGTH, or 8 in the 8-byte form).
  */
 static unsigned narrow_load_bytes(const dbc_signal_t *s, unsigned dlc)
 {
@@ -788,8 +787,7 @@ static unsigned narrow_load_bytes(const dbc_signal_t *s, unsigned dlc)
     return n;
 }
 
-/* Whether unpack (narrow loads within @width bytes) takes any signal of @m from the word (else it loads
- * none). */
+/* Whether unpack (reading @width bytes) takes any signal of @m from the word (else it loads none). */
 static bool unpack_uses_word(const dbc_message_t *m, unsigned width)
 {
     for (size_t i = 0; i < m->signal_count; i++)
@@ -977,7 +975,7 @@ static void emit_unpack_body(out_t *o, const msg_info_t *mi, const char *local, 
 {
     const dbc_message_t *m = mi->msg;
     bool has_sigs = m->signal_count > 0, word = has_sigs && word_form(m), muxed = mux != NULL && nv > 0;
-    unsigned width = whole ? 0u : m->dlc; /* the bytes narrow loads may read: none in the 8-byte form */
+    unsigned width = whole ? 8u : m->dlc; /* the bytes unpack may read */
 
     if (whole) {
         emit(o, "CODEC_BODY int %s_unpack8_body(%s_t *dst_p, const uint8_t *src_p)\n{\n", local, mi->func);
@@ -999,7 +997,7 @@ static void emit_unpack_body(out_t *o, const msg_info_t *mi, const char *local, 
         if (!whole)
             emit_word_check(o, true, m->dlc);
         if (uses_word)
-            emit_word_load(o, whole ? 8u : m->dlc);
+            emit_word_load(o, width);
         if (!whole)
             emit_word_check(o, false, m->dlc);
     } else {
