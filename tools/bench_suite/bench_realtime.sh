@@ -35,11 +35,11 @@
 #   ECBS_BENCH_RT_LOAD      none, or build: a `nice -n 19 make -j1` of this tree looping
 #                           on the host during the vcan run, on the host's last CPU, the
 #                           guest on its first (bench_lib.sh, guest_placement) [none]
-#   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the four programs and the minimal node's echo at
-#                           SCHED_FIFO with this priority (chrt -f N, all alike; without the
-#                           mlockall of [daemon] realtime_priority, which would count in
-#                           the VmHWM): the EBC and the echo in the same scheduling class;
-#                           under UML the guest at host SCHED_FIFO N as well [0]
+#   ECBS_BENCH_RT_PRIORITY  0, or 1..99: the EBC and the minimal node's echo at SCHED_FIFO
+#                           with this priority, GEN, BMS and the plant at N - 1 (chrt -f;
+#                           without the mlockall of [daemon] realtime_priority, which would
+#                           count in the VmHWM): the two answerers in the same class, each
+#                           above its sender; under UML the guest at host SCHED_FIFO N [0]
 #   ECBS_BENCH_RT_SECURITY  off, or secoc: the four programs with [bus] security = secoc
 #                           (fresh keys and freshness files for the run; docs/SECURITY.md) [off]
 #   ECBS_BENCH_SIM_RUNS     ecbs-sim repetitions for its speed [5]
@@ -91,11 +91,15 @@ vcan_part() {
         sec=(--set bus.security=secoc --set bus.key_id=1 --set "bus.key_dir=$tmp/keys" --set "bus.freshness_dir=$tmp/fv")
     fi
 
-    # the daemons and the minimal node in the same scheduling class (docs/BENCH.md, "The lever path")
-    local prio=()
+    # The answerers (the EBC, the minimal node's echo) at SCHED_FIFO N, the other three programs at
+    # N - 1: a lever frame's sender (the plant) is then preempted by the EBC it wakes, as the ping
+    # is by the echo; at equal priority the EBC waited for the plant's whole step (docs/BENCH.md,
+    # "The lever path").
+    local prio=() prio_other=()
     if ((RT_PRIORITY > 0)); then
         command -v chrt >/dev/null || fail "ECBS_BENCH_RT_PRIORITY=$RT_PRIORITY: no chrt (util-linux)"
         prio=(chrt -f "$RT_PRIORITY")
+        prio_other=(chrt -f $((RT_PRIORITY > 1 ? RT_PRIORITY - 1 : 1)))
     fi
     candump -L "$IF" >"$tmp/bus.log" 2>"$dir/logs/candump.err" &
     bg_pid[candump]=$!
@@ -103,16 +107,16 @@ vcan_part() {
     bg_pid[echo]=$!
     "${prio[@]}" "$BIN/ecbs-ebc" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/ebc.log" 2>&1 &
     bg_pid[ebc]=$!
-    "${prio[@]}" "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
+    "${prio_other[@]}" "$BIN/ecbs-gen" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" >"$dir/logs/gen.log" 2>&1 &
     bg_pid[gen]=$!
-    "${prio[@]}" "$BIN/ecbs-bms" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
+    "${prio_other[@]}" "$BIN/ecbs-bms" --config "$RT_CONFIG" "${sec[@]}" -i "$IF" --state-file "$tmp/bms.state" >"$dir/logs/bms.log" 2>&1 &
     bg_pid[bms]=$!
     sleep 1
     n_pings=$(awk -v d="$duration" 'BEGIN { printf "%d", d * 100 }')
     "$BIN/ecbs-bustest" ping -i "$IF" -n "$n_pings" --id "$PING_ID" --gap-us 10000 --timeout-ms 60000 \
         >"$dir/logs/ping.log" 2>&1 &
     bg_pid[ping]=$!
-    "${prio[@]}" "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" "${sec[@]}" -i "$IF" -v \
+    "${prio_other[@]}" "$BIN/ecbs-plant" --config "$RT_CONFIG" "${set_args[@]}" "${sec[@]}" -i "$IF" -v \
         -t "$tmp/realtime.csv" -j "$tmp/realtime.json" -m realtime-vcan >"$dir/logs/plant.log" 2>&1 &
     bg_pid[plant]=$!
 
@@ -324,7 +328,7 @@ row() { printf '  %-10s %10s %8s %9s %9s %9s %9s %9s\n' "$@"; }
 } >"$OUT/realtime.json" || fail "cannot write $OUT/realtime.json"
 
 echo
-echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; security: $RT_SECURITY; EBC and minimal node at FIFO priority: $RT_PRIORITY (0 = off); candump open)"
+echo "real-time benchmark ($(nproc) cores, load $load_start at start, $load_end at end; vcan: ${vcan_way:-unknown}; extra load: $RT_LOAD; security: $RT_SECURITY; EBC and minimal node at FIFO priority: $RT_PRIORITY, GEN, BMS and plant one below (0 = off); candump open)"
 echo "  $(basename "$RT_CONFIG") ${RT_SET}: $duration s simulated"
 row process wakeups/s "vs min" "VmHWM kB" steps overruns "calls/st" "frm out/st"
 for n in echo ebc gen bms plant; do

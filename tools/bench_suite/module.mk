@@ -38,9 +38,9 @@ bench-startup: $(SUITE_BENCH_PROGS) $(BIN)/ecbs-decode $(BENCHES) | bench-realti
 bench: bench-startup
 
 # The targets' condition in one command (docs/BENCH.md, "Re-measuring at the
-# targets' condition"): the 10-minute real-time run (the four programs and the
-# minimal node at SCHED_FIFO BENCH_RT_PRIORITY, 0 for off; under UML the guest
-# at that host priority too) and the start-up orders, each with a niced build
+# targets' condition"): the 10-minute real-time run (the EBC and the minimal
+# node at SCHED_FIFO BENCH_RT_PRIORITY, the other programs one below, 0 for
+# off; under UML the guest at that host priority too) and the start-up orders, each with a niced build
 # of the tree looping on the host's other CPU. About 25 minutes.
 BENCH_RT_PRIORITY ?= 50
 .PHONY: bench-rt-targets
