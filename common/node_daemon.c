@@ -875,8 +875,18 @@ static void rt_step(node_daemon_t *d, uint64_t now_us, uint64_t due_us)
     const node_desc_t *desc = d->desc;
 
     d->rt_wake_req_us = 0;
+    /*
+     * A wake-up this late says the host stopped the node, but not since when:
+     * it may have been stopped while it slept, before its deadline, and its
+     * senders with it (a host that stops one process of the guest mostly
+     * stops them all). So the node is told it was not running since its last
+     * step, not since the deadline: two stops in a row with one short step
+     * between them otherwise left up to a sleep each uncounted (an input then
+     * timed out after 96 ms of silence of which the node had run 31).
+     */
     if (rt_cycle_stall(&d->rt, due_us, now_us) != 0 && desc->on_stall != NULL)
-        desc->on_stall(desc->ctx, due_us, now_us);
+        desc->on_stall(desc->ctx, d->rt_ran_us != 0 && d->rt_ran_us < due_us ? d->rt_ran_us : due_us, now_us);
+    d->rt_ran_us = now_us;
     d->tx.batching = 1;
     d->ticks++;
     if (desc->on_tick != NULL)

@@ -226,6 +226,7 @@ struct node_daemon {
     int rt_timer, rt_bell;   /* what woke the loop this time (set by the callbacks, served after them) */
     uint64_t rt_expirations; /* the timer's expiration count at that wake-up */
     uint64_t rt_now_us;      /* the clock read by the last real-time wake-up */
+    uint64_t rt_ran_us;      /* the time of the last real-time step: the node was running then */
     int rt_fresh;            /* rt_now_us was read in this loop iteration */
     uint64_t rt_armed_us;    /* the deadline the timer is set to */
     int64_t rt_offset_ns;    /* CLOCK_REALTIME - CLOCK_MONOTONIC, read at rt_offset_at_us */
